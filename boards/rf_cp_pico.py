@@ -10,12 +10,15 @@
 # GP7    10   COUNT   (in)     CLOCK AND WINDOW (74HC08): countio on PWM slice 3, channel B
 # 3V3    36, GND 38            both boards
 #
-# The clock is the state machine's frequency / 2, with whole dividers only (a fractional divider
-# dithers the edges), read back from rp2pio: F/(2k) for a CPU clock F. That grid is coarse, so
-# the bisection ends early (status coarse) for small sigma. make(clock="pwm") makes it with
-# pwmio on GP8 instead (PWM slice 4: slice 3 is countio's; F/k, read back from .frequency);
-# make(clock="si5351") takes it from an
-# Si5351 (CLK0 in place of GP6; SDA GP4, SCL GP5 on busio.I2C): a fine grid.
+# The clock is the state machine's frequency / 2 with a whole divider k in 2..8 (a fractional
+# divider dithers the edges), read back from rp2pio: F/(2k) for a CPU clock F. The board also sets
+# F itself (microcontroller.cpu.frequency, settable on the RP2040) to any whole-kHz PLL setting of
+# 48..133 MHz, so the set holds many clocks, and the bisection searches all of it at every step;
+# pass cpu_clocks_hz=(125_000_000,) to keep the CPU clock as it is (F/(2k) alone: a coarse set
+# whose clock edges all fall on F/2's). make(clock="pwm") makes the clock with pwmio on GP8
+# instead (PWM slice 4: slice 3 is countio's; F/k for k in 3..8, read back from .frequency);
+# make(clock="si5351") takes it from an Si5351 (CLK0 in place of GP6; SDA GP4, SCL GP5 on
+# busio.I2C): every exact whole Hz.
 # Install: circup install adafruit_pioasm, and copy lib/rangefinder to CIRCUITPY/lib.
 #
 # >>> import rf_cp_pico
@@ -42,10 +45,25 @@ SQUARE = adafruit_pioasm.assemble(
 )
 
 
-def clock_grid(cpu_hz, min_hz=1_000_000):
-    # Whole-Hz clocks with a whole divider k: cpu / (2 k), below cpu / 2 (the B pin's limit).
-    return grids.Table([cpu_hz // (2 * k) for k in range(2, cpu_hz // (2 * min_hz) + 1)
-                        if cpu_hz % (2 * k) == 0])  # fmt: skip
+def clock_grid(cpu_clocks_hz, first_k, last_k=8, cycles=1, min_hz=1_000_000):
+    # Whole-Hz clocks F / (cycles k), k in first_k..last_k, for each CPU clock F; setting(f)
+    # gives (F, cycles k). The B pin must see less than half the CPU clock: k >= 2 for the PIO
+    # square wave (2 cycles a period), k >= 3 for the PWM.
+    return grids.Divided(cpu_clocks_hz, [cycles * k for k in range(first_k, last_k + 1)],
+                         min_hz=min_hz)  # fmt: skip
+
+
+def pll_clocks_hz():
+    # The CPU clocks set_sys_clock_khz makes, 48 MHz (USB) to 133 MHz (the RP2040's rating).
+    return grids.rp2040_sys_hz(48_000_000, 133_000_000)
+
+
+def set_cpu(grid, freq_hz):
+    # The CPU clock for grid clock freq_hz; returns the divider to use.
+    cpu, div = grid.setting(freq_hz)
+    if microcontroller.cpu.frequency != cpu:
+        microcontroller.cpu.frequency = cpu
+    return div
 
 
 class WindowCounter:
@@ -72,16 +90,18 @@ class WindowCounter:
 
 class CountioPort(WindowCounter):
     # The clock from a PIO square wave.
-    def __init__(self, clock_pin, trigger_pin, stop_pin, count_pin):
+    def __init__(self, clock_pin, trigger_pin, stop_pin, count_pin, cpu_clocks=None):
         WindowCounter.__init__(self, trigger_pin, stop_pin, count_pin)
-        self.grid = clock_grid(microcontroller.cpu.frequency)
-        self.sm = rp2pio.StateMachine(SQUARE, 2 * self.grid.freqs_hz[-1], first_set_pin=clock_pin)
+        self.grid = clock_grid(cpu_clocks or pll_clocks_hz(), 2, cycles=2)
+        self.sm = rp2pio.StateMachine(SQUARE, 2 * self.grid.freqs_hz[0], first_set_pin=clock_pin)
 
     def set_clock(self, freq_hz):
         near = self.grid.near(freq_hz)
         if not near:
             raise ValueError("no whole divider makes anything near %d Hz" % freq_hz)
-        self.sm.frequency = 2 * min(near, key=lambda f: abs(f - freq_hz))
+        f = min(near, key=lambda g: abs(g - freq_hz))
+        set_cpu(self.grid, f)
+        self.sm.frequency = 2 * f  # set after the CPU clock: its divider comes from it
         return self.sm.frequency // 2  # read back: what the divider really makes
 
 
@@ -116,28 +136,30 @@ class Si5351Port(WindowCounter):
 
 class PwmPort(WindowCounter):
     # The clock from pwmio: F/k with a whole divider 1 and TOP = k - 1.
-    def __init__(self, clock_pin, trigger_pin, stop_pin, count_pin):
+    def __init__(self, clock_pin, trigger_pin, stop_pin, count_pin, cpu_clocks=None):
         WindowCounter.__init__(self, trigger_pin, stop_pin, count_pin)
-        cpu = microcontroller.cpu.frequency
-        # Below cpu / 2: the B pin must see less than half the system clock.
-        self.grid = grids.Table([cpu // k for k in range(3, cpu // 1_000_000 + 1) if cpu % k == 0])
-        self.pwm = pwmio.PWMOut(clock_pin, duty_cycle=32768, frequency=self.grid.freqs_hz[-1],
+        self.grid = clock_grid(cpu_clocks or pll_clocks_hz(), 3)
+        self.pwm = pwmio.PWMOut(clock_pin, duty_cycle=32768, frequency=self.grid.freqs_hz[0],
                                 variable_frequency=True)  # fmt: skip
 
     def set_clock(self, freq_hz):
         near = self.grid.near(freq_hz)
         if not near:
             raise ValueError("no whole divider makes anything near %d Hz" % freq_hz)
-        self.pwm.frequency = min(near, key=lambda f: abs(f - freq_hz))
+        f = min(near, key=lambda g: abs(g - freq_hz))
+        set_cpu(self.grid, f)
+        self.pwm.frequency = f  # set after the CPU clock: TOP comes from it
         return self.pwm.frequency  # read back: what the PWM really makes
 
 
-def make(calibration_file="/rf_cal.json", clock="pio"):
+def make(calibration_file="/rf_cal.json", clock="pio", cpu_clocks_hz=None):
     pins = (board.GP2, board.GP3, board.GP7)
     if clock == "pio":
-        port = CountioPort(board.GP6, *pins)
+        port = CountioPort(board.GP6, *pins, cpu_clocks=cpu_clocks_hz)
     elif clock == "pwm":
-        port = PwmPort(board.GP8, *pins)  # slice 4: slice 3 is countio's (GP7)
+        port = PwmPort(
+            board.GP8, *pins, cpu_clocks=cpu_clocks_hz
+        )  # slice 4: slice 3 is countio's (GP7)
     elif clock == "si5351":
         i2c = LockedI2C(busio.I2C(board.GP5, board.GP4, frequency=400_000))
         port = Si5351Port(Si5351(i2c), *pins)

@@ -9,11 +9,12 @@
 #
 # One PIO program raises TRIGGER and counts in the same state machine, so the count starts on
 # the clock edge that fires the pulse, as the paper's model assumes (Khan & Buttazzo, eq. 3).
-# It takes 2 system clocks per count, so the counting clock is machine.freq() / 2. The state
-# machine runs at the full system clock (integer divider 1: a fractional divider dithers), and
-# the bisection changes frequency by changing the system clock: whole-kHz PLL settings only
-# (rangefinder.grids.rp2040_pll). Every shot ends: after `timeout_counts` counts without a stop
-# edge the program pushes 0xFFFFFFFF, which is reported as no echo.
+# It takes 2 state machine clocks per count, so the counting clock is f_sys / (2k), with f_sys
+# a whole-kHz PLL setting of machine.freq() (48..200 MHz: USB and flash keep working) and k the
+# state machine's whole clock divider, 1..4 (a fractional divider dithers). That set holds 896
+# clocks of 6..100 MHz (rangefinder.grids.rp2040_pll); the bisection searches all of it at every
+# step. Every shot ends: after `timeout_counts` counts without a stop edge the program pushes
+# 0xFFFFFFFF, which is reported as no echo.
 #
 # >>> import rf_pico_pio
 # >>> rf = rf_pico_pio.make()
@@ -52,27 +53,39 @@ def tof_count():
     set(pins, 0)
 
 
+def pio_grid(min_hz=6_000_000, max_hz=100_000_000, sm_dividers=4):
+    # Counting clocks f_sys / (2k); setting(f) gives (f_sys, 2k).
+    return grids.rp2040_pll(divider=2, min_hz=min_hz, max_hz=max_hz, sm_dividers=sm_dividers,
+                            sys_min_hz=48_000_000, sys_max_hz=200_000_000)  # fmt: skip
+
+
 class PioCounterPort:
     def __init__(self, trigger, stop, sm_id=0, timeout_counts=1_000_000, grid=None):
         self.timeout_counts = timeout_counts
         self.max_count = timeout_counts + 1
-        # The counting clock is f_sys / 2; 48..200 MHz of system clock keeps USB and flash happy.
-        self.grid = grid or grids.rp2040_pll(divider=2, min_hz=24_000_000, max_hz=100_000_000)
+        self.grid = grid or pio_grid()  # a grids.Divided: it says how to make each clock
         self.trigger, self.stop = trigger, stop
+        self.sm_divider = 1
         self.sm = rp2.StateMachine(sm_id, tof_count, set_base=trigger, jmp_pin=stop)
 
     def set_clock(self, freq_hz):
         near = self.grid.near(freq_hz)
         if not near:
             raise ValueError("no PLL setting near %d Hz" % freq_hz)
-        machine.freq(2 * min(near, key=lambda f: abs(f - freq_hz)))
-        return machine.freq() // 2  # what the PLL really makes, never what was asked
+        sys_hz, cycles = self.grid.setting(min(near, key=lambda f: abs(f - freq_hz)))
+        machine.freq(sys_hz)
+        self.sm_divider = cycles // 2
+        # What the PLL and the divider really make, never what was asked.
+        return machine.freq() // cycles
 
     def fire(self):
         # A fresh state machine each shot: one the device layer gave up on (its timeout_ms
-        # shorter than the program's own) leaves no count behind to be read as a later one.
+        # shorter than the program's own) leaves no count behind to be read as a later one. Its
+        # clock divider is computed from the system clock now (a whole divider: exact).
         self.sm.active(0)
-        self.sm.init(tof_count, set_base=self.trigger, jmp_pin=self.stop)
+        k = self.sm_divider
+        self.sm.init(tof_count, freq=-1 if k == 1 else machine.freq() // k,
+                     set_base=self.trigger, jmp_pin=self.stop)  # fmt: skip
         self.sm.active(1)
         self.sm.put(self.timeout_counts)
 

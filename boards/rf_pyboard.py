@@ -8,14 +8,17 @@
 # X2       STOP    (in)     TIM2 CH2 input capture: the receiver's comparator output
 # GND      GND              both boards
 #
-# The counting clock is the timer's source, 84 MHz (c / 2f = 1.78 m per count): pyb.Timer
-# cannot be clocked from outside, so this board has one frequency and the bisection stops
-# after the first shot (status coarse); F-inc and F-dec need other frequencies too. It is the
-# fine-timing pyboard counter; averaging and calibration work as on every board.
+# The counting clock is TIM2's tick, f = sysclk / (2 (PSC + 1)): pyb.freq(sysclk) makes PCLK1 =
+# sysclk / 4 and the timer runs at twice that. The prescaler alone gives only 84 MHz / k, whose
+# clock edges all fall on 84 MHz's (1.78 m apart), so the board also changes sysclk among the
+# supported settings from 48 MHz (below 36 MHz USB stops working; changing it while USB is in use
+# may upset USB, so measure from a script, or pass sysclks_hz=(168_000_000,)). That set holds 80
+# clocks of 1..84 MHz, and the bisection searches all of it at every step. Averaging and
+# calibration work as on every board.
 #
 # >>> import rf_pyboard
 # >>> rf = rf_pyboard.make()
-# >>> rf.measure(84_000_000, 2_000_000)
+# >>> rf.measure(84_000_000, 500_000)
 
 import pyb
 
@@ -25,13 +28,22 @@ _MASK = 0x3FFFFFFF  # TIM2's period: the count wraps here
 _LEAD = 20_000  # counts between arming and the trigger edge (240 us): time to set it up
 
 
+SYSCLKS_HZ = tuple(m * 1_000_000 for m in (48, 54, 56, 60, 64, 72, 84, 96, 108, 120, 144, 168))
+
+
+def timer_grid(sysclks_hz=SYSCLKS_HZ, min_hz=1_000_000):
+    # TIM2's ticks sysclk / (2 (PSC + 1)), whole Hz; setting(f) gives (sysclk, 2 (PSC + 1)).
+    top = max(sysclks_hz) // (2 * min_hz)
+    return grids.Divided(sysclks_hz, [2 * (p + 1) for p in range(top)], min_hz=min_hz)
+
+
 class TimerPort:
-    def __init__(self, trigger_pin="X3", stop_pin="X2"):
+    def __init__(self, trigger_pin="X3", stop_pin="X2", grid=None):
         self.tim = pyb.Timer(2, prescaler=0, period=_MASK)
         self.trigger_pin = pyb.Pin(trigger_pin)
         self.stop = self.tim.channel(2, pyb.Timer.IC, pin=pyb.Pin(stop_pin),
                                      polarity=pyb.Timer.RISING, callback=self._echo)  # fmt: skip
-        self.grid = grids.Table([self.tim.source_freq()])
+        self.grid = grid or timer_grid()  # a grids.Divided: it says how to make each clock
         self.max_count = _MASK
         self._start = None
         self._stop = None
@@ -40,7 +52,15 @@ class TimerPort:
         self._stop = self.stop.capture()
 
     def set_clock(self, freq_hz):
-        return self.tim.source_freq()  # fixed: what the timer really counts at
+        near = self.grid.near(freq_hz)
+        if not near:
+            raise ValueError("no timer clock near %d Hz" % freq_hz)
+        sysclk, div = self.grid.setting(min(near, key=lambda f: abs(f - freq_hz)))
+        if pyb.freq()[0] != sysclk:
+            pyb.freq(sysclk)
+        psc = div // 2 - 1
+        self.tim.prescaler(psc)
+        return self.tim.source_freq() // (psc + 1)  # what the timer really counts at
 
     def fire(self):
         self._stop = None

@@ -37,6 +37,24 @@ def interval_um(shots, speed_mm_s):
     return distance_um(lo, speed_mm_s), distance_um(hi, speed_mm_s)
 
 
+def best_interval_um(distance_um, freqs_hz, speed_mm_s):
+    """The best a finite set of frequencies allows: a shot at every one of them, intersected."""
+    return interval_um([(f, count(distance_um, f, speed_mm_s)) for f in freqs_hz], speed_mm_s)
+
+
+def nearest_edge_error(lo_t, hi_t, freqs_hz):
+    """Of every frequency f of the set and every count j, the edge j/f strictly inside
+    (lo_t, hi_t) nearest its middle: |j/f - t| at the best, or None. Looks at every frequency."""
+    t = (lo_t + hi_t) / 2
+    best = None
+    for f in freqs_hz:
+        for j in (math.floor(t * f), math.floor(t * f) + 1):
+            e = Fraction(j, f)
+            if lo_t < e < hi_t and (best is None or abs(e - t) < best):
+                best = abs(e - t)
+    return best
+
+
 def single_shot(n, f, speed_mm_s):
     """eqs. (5)-(7): bounds rounded outwards and the middle rounded to the nearest um."""
     lo, hi = interval_um([(f, n)], speed_mm_s)

@@ -10,34 +10,71 @@ sys.path[:0] = [os.path.join(ROOT, "host_tests", "fakes"), os.path.join(ROOT, "b
 
 import board  # noqa: E402  (the fake)
 import countio  # noqa: E402
+import microcontroller  # noqa: E402
+import reference  # noqa: E402
 import rf_cp_pico  # noqa: E402
 from world import world  # noqa: E402
 
 from rangefinder import device, pulse  # noqa: E402
 
 
+@pytest.fixture(autouse=True)
+def cpu_at_its_default():
+    microcontroller.cpu.frequency = 125_000_000
+
+
 @pytest.fixture
 def rf():
     world.reset(12_000_000)
     r = rf_cp_pico.make(calibration_file=None)
-    world.wiring = {"trigger": 2, "stop": 3, "clock": lambda: r.pulse_port.sm.frequency // 2}
+    world.wiring = {"trigger": 2, "stop": 3, "clock": lambda: r.pulse_port.sm.true_hz() / 2}
     return r
 
 
 def test_the_clock_is_read_back_from_the_state_machine(rf):
     port = rf.pulse_port
     got = port.set_clock(30_000_000)
-    assert got == port.sm.frequency // 2
+    assert got == port.sm.frequency // 2 == port.sm.true_hz() / 2
     assert got in port.grid.freqs_hz
-    assert 125_000_000 % (2 * got) == 0  # a whole divider
+    assert microcontroller.cpu.frequency % (2 * got) == 0  # a whole divider
 
 
-def test_board_measures_with_the_coarse_pio_grid(rf):
-    r = rf.measure(31_250_000, 100_000)
+def test_the_pio_set_is_every_cpu_clock_behind_every_whole_divider():
+    # f = F / (2k), k in 2..8, F any CPU clock of 48..133 MHz that the RP2040 accepts.
+    world.reset()
+    grid = rf_cp_pico.make(calibration_file=None).pulse_port.grid
+    expected = set()
+    for khz in range(48_000, 133_001):
+        try:
+            microcontroller.cpu.frequency = khz * 1000
+        except ValueError:
+            continue
+        for k in range(2, 9):
+            f, rem = divmod(microcontroller.cpu.frequency, 2 * k)
+            if not rem and f >= 1_000_000:
+                expected.add(f)
+    assert set(grid.freqs_hz) == expected
+
+
+def test_board_measures_to_the_best_the_set_allows(rf):
+    r = rf.measure(31_250_000, 10_000)
     assert r.lo_um <= 12_000_000 <= r.hi_um
-    assert r.status in (pulse.OK, pulse.COARSE)
     for f, n in r.shots:
         assert n == pulse.count(12_000_000, f)
+    lo, hi = reference.best_interval_um(12_000_000, rf.pulse_port.grid.freqs_hz, pulse.SPEED_MM_S)
+    best_um = hi.__ceil__() - lo.__floor__()
+    assert r.width_um <= max(10_000, best_um)
+
+
+def test_with_the_cpu_clock_fixed_the_set_is_coarse():
+    # F/(2k) of one F: every edge falls on one of F/2's, 2.4 m apart at 125 MHz.
+    world.reset(12_000_000)
+    r = rf_cp_pico.make(calibration_file=None, cpu_clocks_hz=(125_000_000,))
+    world.wiring = {"trigger": 2, "stop": 3, "clock": lambda: r.pulse_port.sm.true_hz() / 2}
+    res = r.measure(31_250_000, 10_000)
+    assert res.status == pulse.COARSE
+    assert res.width_um >= 2_390_000
+    assert microcontroller.cpu.frequency == 125_000_000
 
 
 def test_no_stop_edge_is_no_echo(rf):

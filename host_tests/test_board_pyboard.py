@@ -8,6 +8,8 @@ from conftest import ROOT
 
 sys.path[:0] = [os.path.join(ROOT, "host_tests", "fakes"), os.path.join(ROOT, "boards")]
 
+import pyb  # noqa: E402  (the fake)
+import reference  # noqa: E402
 import rf_pyboard  # noqa: E402
 from world import world  # noqa: E402
 
@@ -17,15 +19,59 @@ from rangefinder import device, pulse  # noqa: E402
 @pytest.fixture(autouse=True)
 def wired():
     world.reset(30_000_000)
-    world.wiring = {"clock": lambda: 84_000_000}
+    world.wiring = {}
+    pyb.freq(168_000_000)
 
 
-def test_one_shot_counts_whole_periods_of_84_mhz():
+def test_the_first_shot_counts_whole_periods_of_84_mhz():
     rf = rf_pyboard.make(calibration_file=None)
     r = rf.measure(84_000_000, 10_000)
-    assert r.shots == [(84_000_000, pulse.count(30_000_000, 84_000_000))]
+    assert r.shots[0] == (84_000_000, pulse.count(30_000_000, 84_000_000))
     assert r.lo_um <= 30_000_000 <= r.hi_um
-    assert r.status == pulse.COARSE  # one frequency only: the bisection cannot go on
+
+
+def test_the_board_set_is_every_sysclk_behind_every_prescaler():
+    # f = sysclk / (2 (PSC + 1)): the timer's clock is twice PCLK1 = sysclk / 4.
+    grid = rf_pyboard.timer_grid()
+    expected = set()
+    for mhz in pyb.SYSCLKS_MHZ:
+        if mhz < 48:
+            continue
+        pyb.freq(mhz * 1_000_000)
+        tim = pyb.Timer(2, prescaler=0, period=0x3FFFFFFF)
+        for psc in range(0x10000):
+            f = tim.source_freq() / (psc + 1)
+            if f < 1_000_000:
+                break
+            if f == int(f):
+                expected.add(int(f))
+    assert set(grid.freqs_hz) == expected
+
+
+def test_the_bisection_reaches_the_best_the_set_allows():
+    # sigma = 1 cm is finer than any mix of the pyboard's clocks allows at 30 m: the run ends
+    # coarse at exactly the width of a shot at every clock of the set, intersected.
+    rf = rf_pyboard.make(calibration_file=None)
+    r = rf.measure(84_000_000, 10_000)
+    grid = rf.pulse_port.grid
+    assert all(f in grid.freqs_hz for f, _ in r.shots)
+    lo, hi = reference.best_interval_um(30_000_000, grid.freqs_hz, pulse.SPEED_MM_S)
+    assert r.status == pulse.COARSE
+    assert (r.lo_um, r.hi_um) == (lo.__floor__(), hi.__ceil__())
+    assert r.width_um < 1_000_000  # finer than the 1.78 m of 84 MHz alone
+    assert r.steps <= 10
+
+
+def test_a_shot_at_another_sysclk_counts_at_that_clock():
+    port = rf_pyboard.TimerPort()
+    f = 60_000_000 // 2 // 3  # sysclk 60 MHz, PSC 2
+    assert port.set_clock(f) == f
+    assert pyb.freq()[0] == port.grid.setting(f)[0]
+    rf = device.Rangefinder(port)
+    rf.start(f)
+    while not rf.ready():
+        pass
+    assert rf.result() == (pulse.count(30_000_000, f), f)
 
 
 def test_the_count_survives_the_timer_wrapping():

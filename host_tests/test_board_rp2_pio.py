@@ -108,7 +108,35 @@ def test_a_clock_the_pll_cannot_make_is_an_error_through_the_board():
     from rangefinder import grids
 
     port = rf_pico_pio.PioCounterPort(
-        machine.Pin(TRIG), machine.Pin(STOP), grid=grids.Table([65_750_000])
+        machine.Pin(TRIG), machine.Pin(STOP), grid=grids.Divided([131_500_000], [2])
     )
     with pytest.raises(ValueError, match="cannot change frequency"):
         port.set_clock(65_750_000)
+
+
+def test_the_board_set_is_every_pll_clock_behind_every_whole_divider():
+    # f = f_sys / (2k): f_sys a whole-kHz PLL setting of 48..200 MHz, k the state machine's whole
+    # clock divider 1..4 (research/board-peripherals.md 1.1, 1.3).
+    grid = rf_pico_pio.pio_grid()
+    expected = set()
+    for khz in range(48_000, 200_001):
+        if machine._sys_clock_khz_ok(khz):
+            for k in (1, 2, 3, 4):
+                f, rem = divmod(khz * 1000, 2 * k)
+                if not rem and 6_000_000 <= f <= 100_000_000:
+                    expected.add(f)
+    assert set(grid.freqs_hz) == expected
+
+
+def test_a_clock_behind_a_divider_counts_at_the_divided_clock():
+    # A counting clock below 24 MHz needs k > 1 at any f_sys >= 48 MHz.
+    port = rf_pico_pio.make(calibration_file=None).pulse_port
+    f = min(port.grid.freqs_hz)
+    got = port.set_clock(f)
+    assert got == f and port.sm_divider > 1
+    assert machine.freq() == 2 * port.sm_divider * f
+    rf = device.Rangefinder(port)
+    rf.start(f)
+    while not rf.ready():
+        pass
+    assert rf.result() == (pulse.count(7_500_000, f), f)

@@ -19,7 +19,7 @@ BUDGETS = {
     "rangefinder/air.py": 3072,  # 2516
     "rangefinder/device.py": 5120,  # 3519; 4269 after the calibration checks (raised then)
     "rangefinder/device_async.py": 512,  # 385
-    "rangefinder/grids.py": 1216,  # 989
+    "rangefinder/grids.py": 2752,  # 989; 2273 with the whole-set search and Divided (raised then)
     "rangefinder/gum.py": 3712,  # 3063
     "rangefinder/multifreq.py": 2048,  # 1683
     "rangefinder/phasecal.py": 512,  # 421
@@ -27,7 +27,7 @@ BUDGETS = {
     "rangefinder/pulse.py": 2176,  # 1776
     "rangefinder/ranges.py": 448,  # 365
     "rangefinder/run.py": 896,  # 742
-    "rangefinder/si5351.py": 1984,  # 1636
+    "rangefinder/si5351.py": 2624,  # 1636; 2173 with the whole-set search (raised then)
     "rangefinder/sim.py": 2112,  # 1747
     "rangefinder/sweep.py": 1152,  # 940
     "rangefinder/vernier.py": 1856,  # 1494

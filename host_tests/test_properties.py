@@ -11,13 +11,14 @@ Over distances 0-1 km, f0 1 MHz-2 GHz and sigma 1 um-1 m, on the continuous grid
   width within sigma, and otherwise COARSE with the width it reached.
 """
 
+import math
 from fractions import Fraction
 
 import reference
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rangefinder import plan, pulse, sim, sweep
+from rangefinder import grids, plan, pulse, sim, sweep
 
 C = pulse.SPEED_MM_S
 distances = st.integers(0, 10**9)
@@ -133,3 +134,65 @@ def test_steps_needed_is_ceil_log2_of_eq_31():
         m = (Fraction(C) * 500 / (f0 * sigma)).__ceil__()
         assert 2 ** pulse.steps_needed(f0, sigma) >= m
         assert pulse.steps_needed(f0, sigma) == 0 or 2 ** (pulse.steps_needed(f0, sigma) - 1) < m
+
+
+# The bisection on a finite set of frequencies, against the best that set allows: a shot at every
+# frequency of the set, intersected (reference.best_interval_um).
+
+finite_sets = st.lists(st.integers(10**6, 2 * 10**8), min_size=1, max_size=60)
+
+
+def bisect_on(grid, d_um, f0_hz, sigma_um):
+    b = pulse.Bisection(f0_hz, sigma_um, grid=grid)
+    target = sim.Target(d_um)
+    while not b.done:
+        b.feed(target.count(b.freq_hz))
+    return b.result
+
+
+@settings(max_examples=300, deadline=None)
+@given(finite_sets, st.integers(0, 10**8), st.integers(10**6, 2 * 10**8), st.integers(1, 10**6))
+def test_on_a_finite_set_the_width_is_within_a_quarter_of_the_best_the_set_allows(
+    freqs, d_um, f0_hz, sigma_um
+):
+    grid = grids.Table(freqs)
+    r = bisect_on(grid, d_um, f0_hz, sigma_um)
+    check_bounds_are_the_exact_intersection(r, d_um)
+    lo, hi = reference.best_interval_um(d_um, grid.freqs_hz, C)
+    best_um = hi.__ceil__() - lo.__floor__()
+    assert r.width_um <= Fraction(5, 4) * max(sigma_um, best_um) + 2  # 2 um: outward rounding
+    if r.status == pulse.COARSE:  # stopped only where no frequency of the set splits further
+        assert r.width_um == best_um
+    # Steps: at most ceil(log2(W0 / W)) + 3, W0 the first shot's interval.
+    f_first = r.shots[0][0]
+    w0 = Fraction(500 * C, f_first)
+    w = Fraction(reference.interval_um(r.shots, C)[1] - reference.interval_um(r.shots, C)[0])
+    bound = 0 if w0 <= w else math.ceil(math.log2(w0 / w))
+    assert r.steps <= bound + 3
+
+
+@settings(max_examples=300, deadline=None)
+@given(finite_sets, st.integers(0, 10**8), st.integers(10**6, 2 * 10**8))
+def test_every_split_is_the_edge_nearest_the_middle_of_the_whole_set(freqs, d_um, f0_hz):
+    # At every step, the frequency asked for has the edge nearest the interval's middle of all the
+    # set's frequencies and counts: the same as looking at every frequency.
+    grid = grids.Table(freqs)
+    b = pulse.Bisection(f0_hz, 1, grid=grid)
+    target = sim.Target(d_um)
+    b.feed(target.count(b.freq_hz))
+    while not b.done:
+        a, bb, c, d = b.iv
+        lo_t, hi_t = Fraction(a, bb), Fraction(c, d)
+        best = reference.nearest_edge_error(lo_t, hi_t, grid.freqs_hz)
+        t = (lo_t + hi_t) / 2
+        f = b.freq_hz
+        errors = [abs(Fraction(j, f) - t) for j in (math.floor(t * f), math.floor(t * f) + 1)
+                  if lo_t < Fraction(j, f) < hi_t]  # fmt: skip
+        # The stepper takes the nearest edge's frequency, or the set's highest where that one's
+        # shorter period leaves a smaller widest part.
+        assert best is not None
+        assert (errors and min(errors) == best) or f == grid.freqs_hz[-1]
+        b.feed(target.count(f))
+    if b.status == pulse.COARSE:
+        a, bb, c, d = b.iv
+        assert reference.nearest_edge_error(Fraction(a, bb), Fraction(c, d), grid.freqs_hz) is None

@@ -8,24 +8,14 @@ Only what the board files use is here; anything else raises AttributeError, like
 
 from fractions import Fraction
 
+import rp2040_pll
 from world import world
 
-_XTAL_HZ = 12_000_000
 _state = {"freq_hz": 125_000_000}
 
 
 def _sys_clock_khz_ok(khz):
-    # pico-sdk check_sys_clock_khz: 12 MHz * FBDIV / (PD1 * PD2), FBDIV 16..320, VCO 750..1600
-    # MHz, PD1 and PD2 in 1..7.
-    for fbdiv in range(16, 321):
-        vco = _XTAL_HZ * fbdiv
-        if not 750_000_000 <= vco <= 1_600_000_000:
-            continue
-        for pd1 in range(1, 8):
-            for pd2 in range(1, pd1 + 1):
-                if vco == khz * 1000 * pd1 * pd2:
-                    return True
-    return False
+    return rp2040_pll.sys_clock_khz_ok(khz)
 
 
 def freq(hz=None, peri_hz=None, /):

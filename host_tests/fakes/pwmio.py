@@ -20,15 +20,16 @@ class PWMOut:
         big = microcontroller.cpu.frequency
         if f == 0 or f > big // 2:
             raise ValueError("Invalid frequency")
+        # The divider (in 1/16ths) and TOP stay as set: a later CPU clock change moves the clock.
         if f <= big // 65536:
             f16 = big // 4096
-            div16 = min((f16 + f // 2) // f, 4095)
-            self._true = Fraction(16 * big, div16 * 65535)
-            self._reported = (f16 + div16 // 2) // div16
+            self._div16 = min((f16 + f // 2) // f, 4095)
+            self._periods = 65535
+            self._reported = (f16 + self._div16 // 2) // self._div16
         else:
-            top = min(big // f - 1, 65534)
-            self._true = Fraction(big, top + 1)
-            self._reported = big // (top + 1)
+            self._div16 = 16
+            self._periods = min(big // f - 1, 65534) + 1
+            self._reported = big // self._periods
 
     @property
     def frequency(self):
@@ -42,7 +43,7 @@ class PWMOut:
 
     def true_hz(self):
         # The exact frequency (a fake's window on the hardware), for the fake world's counter.
-        return self._true
+        return Fraction(16 * microcontroller.cpu.frequency, self._div16 * self._periods)
 
     def deinit(self):
         pass

@@ -3,9 +3,29 @@ compare and input capture channels. When an OC_ACTIVE channel's compare is set, 
 that count (the world's TRIGGER); an IC channel on the same timer then captures the counter at
 the echo, floor(T * source_freq) counts later. Signatures follow micropython-stm32-pybv11-stubs."""
 
+from fractions import Fraction
+
 from world import world
 
 _NAMES = {"X%d" % i for i in range(1, 23)} | {"Y%d" % i for i in range(1, 13)}
+
+# pyb.freq(): the supported sysclk (MHz, docs/library/pyb.rst); with sysclk alone, MicroPython
+# asks for hclk = sysclk, pclk1 = sysclk / 4 and pclk2 = sysclk / 2 (ports/stm32/modmachine.c).
+SYSCLKS_MHZ = (8, 16, 24, 30, 32, 36, 40, 42, 48, 54, 56, 60, 64, 72, 84, 96, 108, 120, 144, 168)
+_clocks = {"sysclk": 168_000_000}
+
+
+def freq(sysclk=None, hclk=None, pclk1=None, pclk2=None, /):
+    if sysclk is None:
+        s = _clocks["sysclk"]
+        return (s, s, s // 4, s // 2)
+    if hclk is not None:
+        raise NotImplementedError("fake: only pyb.freq(sysclk)")
+    below = [m for m in SYSCLKS_MHZ if m * 1_000_000 <= sysclk]
+    if not below:
+        raise ValueError("fake: sysclk below 8 MHz")
+    _clocks["sysclk"] = below[-1] * 1_000_000  # the largest supported, not above the request
+    return None
 
 
 class Pin:
@@ -49,7 +69,21 @@ class Timer:
         self._count = 12345
 
     def source_freq(self):
-        return 168_000_000 if self.id in (1, 8, 9, 10, 11) else 84_000_000
+        # timer_get_source_freq: PCLK, doubled when its APB prescaler is not 1 (it is 4 for PCLK1
+        # and 2 for PCLK2 here).
+        _, _, pclk1, pclk2 = freq()
+        return 2 * (pclk2 if self.id in (1, 8, 9, 10, 11) else pclk1)
+
+    def prescaler(self, value=None, /):
+        if value is None:
+            return self.prescaler_
+        if not 0 <= value <= 0xFFFF:
+            raise ValueError("prescaler must be 0..65535")
+        self.prescaler_ = value
+        return None
+
+    def _tick_hz(self):
+        return Fraction(self.source_freq(), self.prescaler_ + 1)
 
     def counter(self, value=None, /):
         if value is not None:
@@ -80,6 +114,7 @@ class Timer:
 
     def _fired(self, at):
         # TRIGGER rose at count `at`: the IC channels capture at the echo.
+        world.wiring["clock"] = self._tick_hz  # the timer counts its own ticks
         world.fire()
         for ch in self._channels.values():
             if ch.mode == Timer.IC and world.echo:

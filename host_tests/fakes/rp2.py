@@ -128,6 +128,19 @@ def asm_pio(*, out_init=None, set_init=None, sideset_init=None, side_pindir=Fals
     return assemble
 
 
+def _divider_256(freq):
+    # rp2_state_machine_init_helper: the clock divider in 1/256ths, computed from the system
+    # clock when the state machine is set up: -1 is divider 1, 0 is 65536.
+    if freq == -1:
+        return 256
+    if freq == 0:
+        return 65536 * 256
+    d = machine.freq() * 256 // freq
+    if not 256 <= d <= 65536 * 256:
+        raise ValueError("freq out of range")
+    return d
+
+
 class StateMachine:
     # Runs one program per put(): the program pulls the word, and what it pushes before it
     # stalls again (or a cycle bound, which the board's timeout must stay under) is read back.
@@ -138,8 +151,7 @@ class StateMachine:
                  out_shiftdir=None, push_thresh=None, pull_thresh=None):  # fmt: skip
         if not isinstance(id, int) or not 0 <= id <= 11:
             raise ValueError("invalid StateMachine id")
-        if freq not in (-1, 0) and freq < 1908:
-            raise ValueError("freq out of range")
+        self._d256 = _divider_256(freq)  # fixed until the next init, as CLKDIV is
         self.id = id
         self.program = program
         self.set_base = set_base
@@ -153,6 +165,7 @@ class StateMachine:
              jmp_pin=None, sideset_base=None, in_shiftdir=None, out_shiftdir=None,
              push_thresh=None, pull_thresh=None):  # fmt: skip
         # As the real one: the program loaded afresh, the FIFOs cleared, the machine stopped.
+        self._d256 = _divider_256(freq)
         self.program = program
         self.freq = freq
         self.in_base, self.set_base, self.jmp_pin = in_base, set_base, jmp_pin
@@ -184,8 +197,8 @@ class StateMachine:
         opcodes, wrap_target, wrap, _ = self.program
         trig = 1 << self.set_base.id
         stop = 1 << self.jmp_pin.id
-        f_sm = machine.freq() if self.freq == -1 else self.freq
-        threshold = world.target.count(f_sm)  # floor(T * f_sm): whole SM cycles in T
+        f_sm = Fraction(256 * machine.freq(), self._d256)  # exact: D may not divide
+        threshold = world.count_at(f_sm)  # floor(T * f_sm): whole SM cycles in T
         fired = []
 
         def pins(state: pioemu.State) -> int:
@@ -223,7 +236,7 @@ class StateMachine:
         # with it above, RX would lead). pioemu reads a WAIT PIN index as an absolute GPIO, so
         # the in_base pin is mirrored at bit 0.
         opcodes, wrap_target, wrap, _ = self.program
-        f_sm = machine.freq() if self.freq == -1 else self.freq
+        f_sm = Fraction(256 * machine.freq(), self._d256)  # exact: D may not divide
         f_if = world.wiring["if_hz"]()
         if f_if <= 0:
             raise AssertionError("fake: the LO must be below f (an IF of %s Hz)" % f_if)

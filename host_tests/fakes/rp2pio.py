@@ -1,13 +1,16 @@
 """A fake `rp2pio` (CircuitPython 10) for CPython: StateMachine with CircuitPython's divider
 arithmetic (research/board-peripherals.md 5.5) and its `frequency` read back."""
 
+from fractions import Fraction
+
 import microcontroller
 
 
-def _actual(frequency):
+def _divider_256(frequency):
+    # The clock divider in 1/256ths, from the CPU clock at the time it is set.
     f_cpu = microcontroller.cpu.frequency
     if frequency == 0:
-        return f_cpu
+        return 256
     if not 0 < frequency <= f_cpu:
         raise ValueError("frequency out of range")
     d256 = (256 * f_cpu) // frequency
@@ -15,7 +18,7 @@ def _actual(frequency):
         d256 += 1
     if d256 // 256 > 65536:
         raise ValueError("frequency out of range")
-    return (256 * f_cpu) // d256
+    return d256
 
 
 _KEYWORDS = {  # circuitpython-stubs 10.3.1, rp2pio.StateMachine.__init__
@@ -70,7 +73,13 @@ class StateMachine:
             raise ValueError("empty program")
         self.program = program
         self.first_set_pin = first_set_pin
-        self._frequency = _actual(frequency)
+        self._set(frequency)
+
+    def _set(self, frequency):
+        # CircuitPython stores what it reports when it is set; the divider stays, so a later CPU
+        # clock change moves the true clock and not the report.
+        self._d256 = _divider_256(frequency)
+        self._frequency = 256 * microcontroller.cpu.frequency // self._d256
 
     @property
     def frequency(self):
@@ -78,7 +87,11 @@ class StateMachine:
 
     @frequency.setter
     def frequency(self, value):
-        self._frequency = _actual(value)
+        self._set(value)
+
+    def true_hz(self):
+        # The exact clock now (a fake's window on the hardware), for the fake world's counter.
+        return Fraction(256 * microcontroller.cpu.frequency, self._d256)
 
     def deinit(self):
         pass

@@ -42,6 +42,12 @@ class World:
         else:
             self.counted = 1 << 40
 
+    def count_at(self, clock_hz):
+        # floor(T * f) for an int or rational clock.
+        if clock_hz == int(clock_hz):
+            return self.target.count(int(clock_hz))
+        return self._count_exact(clock_hz)
+
     def _count_exact(self, clock_hz):
         # floor(T * f) for a rational f (a fake clock chip may make one).
         from fractions import Fraction

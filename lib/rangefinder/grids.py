@@ -1,17 +1,47 @@
 # Grids: the frequencies a board can really make. A grid is any object with near(freq_hz), which
 # returns the achievable frequencies around a wanted one (ints, ascending, empty if none). The
-# bisection stepper only asks for what near() offers.
+# bisection stepper only asks for what the grid offers.
+#
+# A grid may also have split(iv, freq_hz): the frequencies worth a shot for the exact interval
+# iv = (a, b, c, d), a/b <= T < c/d, given the paper's aim freq_hz. Continuous grids with an upper
+# end and Table search their whole set there: of every frequency f and count j, the clock edge
+# j/f nearest the middle of the interval. A grid with near() alone is asked only around the aim,
+# the (N0+1)-th edge at the middle (eqs. 28-29); on a sparse set that edge is often far from any
+# frequency, and the run ends coarse wider than the set allows.
 
 from .pulse import positive
 
 
+def nearest_edge(iv, min_hz, max_hz, neighbours):
+    # Of every count j and every frequency f of the set, the edge j/f nearest the middle t of
+    # a/b <= T < c/d, strictly inside. For one j, |j/f - t| grows as f moves away from j/t on
+    # either side, so the set's neighbours of j/t (neighbours(x) for x = floor(j/t)) hold the
+    # best f for that j, and looking at every j that can have an edge inside finds the best of
+    # the whole set. Returns (f, counts looked at); f is None if no edge of the set is inside.
+    a, b, c, d = iv
+    bd2, m = 2 * b * d, a * d + c * b  # t = m / bd2
+    best = None
+    j_lo = a * min_hz // b + 1  # j/f > a/b needs j > a*min_hz/b
+    j_hi = -(-c * max_hz // d) - 1  # j/f < c/d needs j < c*max_hz/d
+    for j in range(max(1, j_lo), j_hi + 1):
+        for f in neighbours(j * bd2 // m):
+            if j * b > a * f and j * d < c * f:
+                err = abs(j * bd2 - m * f)  # |j/f - t| * bd2 * f
+                if best is None or err * best[0] < best[1] * f:
+                    best = (f, err)
+    return (None if best is None else best[0]), max(0, j_hi + 1 - max(1, j_lo))
+
+
 class Continuous:
-    # Every integer Hz in [min_hz, max_hz] (max_hz=None: no upper limit).
+    # Every integer Hz in [min_hz, max_hz] (max_hz=None: no upper limit, and only the paper's
+    # aim is looked at).
     def __init__(self, min_hz=1, max_hz=None):
-        if min_hz < 1 or (max_hz is not None and max_hz < min_hz):
-            raise ValueError("need 1 <= min_hz <= max_hz, got %r, %r" % (min_hz, max_hz))
+        positive("min_hz", min_hz)
+        if max_hz is not None and (not isinstance(max_hz, int) or max_hz < min_hz):
+            raise ValueError("max_hz must be an int >= min_hz = %r, got %r" % (min_hz, max_hz))
         self.min_hz = min_hz
         self.max_hz = max_hz
+        self.looked_at = 0  # counts looked at by the last split()
 
     def near(self, freq_hz):
         positive("freq_hz", freq_hz)
@@ -21,37 +51,69 @@ class Continuous:
             bottom = top = self.min_hz if freq_hz < self.min_hz else self.max_hz
         return list(range(bottom, top + 1))
 
+    def split(self, iv, freq_hz):
+        if self.max_hz is None:
+            return self.near(freq_hz)
+        lo, hi = self.min_hz, self.max_hz
+        f, self.looked_at = nearest_edge(
+            iv, lo, hi, lambda x: [g for g in (x, x + 1) if lo <= g <= hi] or [min(max(x, lo), hi)]
+        )
+        return with_top(f, hi)
+
+
+def with_top(f, top_hz):
+    # The nearest edge's frequency, and the set's highest: where its period is short enough to
+    # put several edges inside, the stepper's scoring prefers it.
+    if f is None:
+        return []
+    return [f] if f == top_hz else [f, top_hz]
+
 
 class Table:
-    # A finite set of frequencies; near() gives the achievable neighbours on each side.
+    # A finite set of frequencies; near() gives the achievable neighbours on each side, split()
+    # searches the whole set.
     def __init__(self, freqs_hz, span=4):
         self.freqs_hz = sorted(set(freqs_hz))
         if not self.freqs_hz or not all(isinstance(f, int) and f > 0 for f in self.freqs_hz):
             raise ValueError("freqs_hz must hold at least one frequency, all ints > 0")
-        if span < 1:
-            raise ValueError("span must be >= 1, got %r" % (span,))
+        positive("span", span)
         self.span = span
+        self.looked_at = 0  # counts looked at by the last split()
 
-    def near(self, freq_hz):
-        positive("freq_hz", freq_hz)
+    def _index(self, freq_hz):
+        # The first index with freqs_hz[i] >= freq_hz (binary search).
         lo, hi = 0, len(self.freqs_hz)
-        while lo < hi:  # binary search: first index with freqs_hz[i] >= freq_hz
+        while lo < hi:
             mid = (lo + hi) // 2
             if self.freqs_hz[mid] < freq_hz:
                 lo = mid + 1
             else:
                 hi = mid
+        return lo
+
+    def near(self, freq_hz):
+        positive("freq_hz", freq_hz)
+        lo = self._index(freq_hz)
         return self.freqs_hz[max(0, lo - self.span) : lo + self.span]
 
+    def split(self, iv, freq_hz):
+        fs = self.freqs_hz
+        f, self.looked_at = nearest_edge(iv, fs[0], fs[-1], self._around)
+        return with_top(f, fs[-1])
 
-def rp2040_pll(divider=1, min_hz=1, max_hz=200_000_000, xtal_hz=12_000_000):
-    # The RP2040/RP2350 system clock: f = xtal * FBDIV / (PD1 * PD2), FBDIV 16..320, PD1 and PD2
+    def _around(self, x):
+        # The set's nearest frequency <= x and nearest > x.
+        i = self._index(x + 1)
+        return self.freqs_hz[max(0, i - 1) : i + 1]
+
+
+def rp2040_sys_hz(min_hz=1, max_hz=200_000_000, xtal_hz=12_000_000):
+    # The RP2040/RP2350 system clocks: f = xtal * FBDIV / (PD1 * PD2), FBDIV 16..320, PD1 and PD2
     # 1..7, VCO = xtal * FBDIV in [750, 1600] MHz (pico-sdk check_sys_clock_khz). machine.freq()
-    # sets it in whole kHz, so only whole-kHz clocks are offered. A counter that needs `divider`
-    # clock cycles per count (2 for the PIO loop) counts at f / divider: whole Hz only.
-    if not isinstance(divider, int) or divider < 1:
-        raise ValueError("divider must be >= 1, got %r" % (divider,))
-    freqs = []
+    # sets it in whole kHz, so only whole-kHz clocks are offered. Sorted, no repeats.
+    for name, v in (("min_hz", min_hz), ("max_hz", max_hz), ("xtal_hz", xtal_hz)):
+        positive(name, v)
+    clocks = set()
     for fbdiv in range(16, 321):
         vco = xtal_hz * fbdiv
         if not 750_000_000 <= vco <= 1_600_000_000:
@@ -59,11 +121,45 @@ def rp2040_pll(divider=1, min_hz=1, max_hz=200_000_000, xtal_hz=12_000_000):
         for pd1 in range(1, 8):
             for pd2 in range(1, pd1 + 1):
                 sys_hz, rem = divmod(vco, pd1 * pd2)
-                if rem or sys_hz % 1000 or sys_hz % divider:
-                    continue
-                f = sys_hz // divider
-                if min_hz <= f <= max_hz:
+                if not rem and not sys_hz % 1000 and min_hz <= sys_hz <= max_hz:
+                    clocks.add(sys_hz)
+    return sorted(clocks)
+
+
+class Divided(Table):
+    # The clocks a board makes by dividing a source clock: f = source / k, whole Hz, for each
+    # source clock it can set and each whole divider k it has. setting(f) says how to make f.
+    def __init__(self, sources_hz, dividers, min_hz=1, max_hz=None):
+        self.sources_hz = set(sources_hz)
+        self.dividers = sorted(set(dividers))
+        if not self.dividers or not all(isinstance(k, int) and k > 0 for k in self.dividers):
+            raise ValueError("dividers must hold at least one divider, all ints > 0")
+        freqs = []
+        for src in self.sources_hz:
+            positive("sources_hz", src)
+            for k in self.dividers:
+                f, rem = divmod(src, k)
+                if not rem and f >= min_hz and (max_hz is None or f <= max_hz):
                     freqs.append(f)
-    if not freqs:
-        raise ValueError("no PLL setting in [min_hz, max_hz] = [%r, %r]" % (min_hz, max_hz))
-    return Table(freqs)
+        if not freqs:
+            raise ValueError("no clock in [min_hz, max_hz] = [%r, %r]" % (min_hz, max_hz))
+        Table.__init__(self, freqs)
+
+    def setting(self, freq_hz):
+        # (source_hz, k) making freq_hz exactly: the smallest divider that does.
+        for k in self.dividers:
+            if freq_hz * k in self.sources_hz:
+                return freq_hz * k, k
+        raise ValueError("%r Hz is not a clock of this grid" % (freq_hz,))
+
+
+def rp2040_pll(divider=1, min_hz=1, max_hz=200_000_000, xtal_hz=12_000_000, sm_dividers=1,
+               sys_min_hz=1, sys_max_hz=200_000_000):  # fmt: skip
+    # Counting clocks made from the system clock: f = f_sys / (divider * k), whole Hz, for a
+    # counter that needs `divider` clock cycles per count (2 for the PIO loop) behind a whole
+    # clock divider k in 1..sm_dividers (a PIO state machine's CLKDIV; a fractional one dithers).
+    # setting(f) gives (f_sys, divider * k).
+    for name, v in (("divider", divider), ("sm_dividers", sm_dividers)):
+        positive(name, v)
+    sys_hz = rp2040_sys_hz(sys_min_hz, sys_max_hz, xtal_hz)
+    return Divided(sys_hz, [divider * k for k in range(1, sm_dividers + 1)], min_hz, max_hz)

@@ -45,7 +45,7 @@ class Result:
     # lo_um <= true distance <= hi_um (rounded outwards); distance_um is the middle (rounded).
     def __init__(self, s):
         if not s.shots:
-            raise ValueError("no shots yet: feed one first")
+            raise ValueError("no shots yet")
         k = 500 * s.speed_mm_s
         a, b, c, d = s.iv
         self.method = s.method
@@ -77,8 +77,8 @@ class Bisection:
         self._start(f0_hz, sigma_um, speed_mm_s)
         self.grid = grid
         if grid is not None:
-            self.freq_hz = min(self._near(f0_hz) or [0], key=lambda f: abs(f - f0_hz))
-            positive("grid frequency near f0_hz", self.freq_hz)
+            self.freq_hz = min(grid.near(f0_hz) or [0], key=lambda f: abs(f - f0_hz))
+            positive("grid near f0_hz", self.freq_hz)
 
     def _start(self, f0_hz, sigma_um, speed_mm_s):
         # The caller has checked f0_hz and speed_mm_s.
@@ -92,9 +92,11 @@ class Bisection:
         self.iv = (0, 1, 1, 0)  # [0, infinity)
 
     def _near(self, f):
-        if self.grid is None:
+        g = self.grid
+        if g is None:
             return [g for g in (f - 1, f, f + 1) if g > 0]  # every integer Hz
-        return self.grid.near(f)
+        # A grid with split() searches its whole set for the interval (grids.py).
+        return g.split(self.iv, f) if hasattr(g, "split") else g.near(f)
 
     def _end(self, status):
         self.status = status
@@ -144,5 +146,4 @@ class Bisection:
                         best = (f, w)
         if best is None:
             return self._end(COARSE)
-        positive("grid frequency", best[0])
-        self.freq_hz = best[0]
+        self.freq_hz = best[0]  # feed() checks it

@@ -8,6 +8,8 @@
 # An integer MultiSynth and a fractional PLL is the low-jitter choice (AN619). A frequency is
 # offered only where b/c is exact, so the core's whole-Hz arithmetic is exact too.
 
+from . import grids
+
 _VCO_MIN_HZ = 600_000_000
 _VCO_MAX_HZ = 900_000_000
 _C_MAX = 1_048_575
@@ -42,13 +44,38 @@ def plan(freq_hz, xtal_hz=25_000_000):
 
 
 class Grid:
-    # The whole-Hz frequencies plan() can make, `span` on each side of the one asked for.
+    # The whole-Hz frequencies plan() can make: near() gives `span` on each side of the one asked
+    # for; split() searches them all for the edge nearest the interval's middle (grids.py). About
+    # three whole-Hz frequencies in four have an exact plan, so neither looks far.
     def __init__(self, xtal_hz=25_000_000, min_hz=2_500, max_hz=150_000_000, span=3, reach=2000):
         self.xtal_hz = xtal_hz
         self.min_hz = max(min_hz, 2_500)
         self.max_hz = min(max_hz, 150_000_000)
         self.span = span
         self.reach = reach  # how far (Hz) to look on each side: a bound, never a long loop
+        self.looked_at = 0  # counts looked at by the last split()
+        top = self._around(self.max_hz)
+        if not top or top[0] < self.min_hz:
+            raise ValueError("no exact Si5351 frequency in [min_hz, max_hz] = [%r, %r]"
+                             % (min_hz, max_hz))  # fmt: skip
+        self.top_hz = top[0]
+
+    def _around(self, x):
+        # The nearest exact frequency <= x and the nearest > x, each within `reach` Hz.
+        found = []
+        for g, step in ((min(x, self.max_hz), -1), (max(x + 1, self.min_hz), 1)):
+            for _ in range(self.reach):
+                if not self.min_hz <= g <= self.max_hz:
+                    break
+                if plan(g, self.xtal_hz):
+                    found.append(g)
+                    break
+                g += step
+        return found
+
+    def split(self, iv, freq_hz):
+        f, self.looked_at = grids.nearest_edge(iv, self.min_hz, self.max_hz, self._around)
+        return grids.with_top(f, self.top_hz)
 
     def near(self, freq_hz):
         f = min(max(freq_hz, self.min_hz), self.max_hz)
