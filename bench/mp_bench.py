@@ -1,11 +1,12 @@
 # Runs on MicroPython (unix, WebAssembly): heap bytes of one bisection step and one resolve, and
 # the time of a whole bisection and a resolve beside a plain float transcription of the papers'
-# formulas, all in one run. Prints one line of key=value pairs.
+# formulas; heap and time of one step on a board's whole set (the Pico PIO board's 896 clocks)
+# beside one step that looks at near() alone, all in one run. Prints one line of key=value pairs.
 
 import gc
 import time
 
-from rangefinder import pulse, vernier
+from rangefinder import grids, pulse, vernier
 
 C = pulse.SPEED_MM_S
 
@@ -31,6 +32,36 @@ def one_step():
     b = pulse.Bisection(50_000_000, 10_000)
     b.feed(4)  # the first shot done, as set-up
     return lambda: b.feed(4)
+
+
+PIO_SET = grids.rp2040_pll(
+    divider=2,
+    min_hz=6_000_000,
+    max_hz=100_000_000,
+    sm_dividers=4,
+    sys_min_hz=48_000_000,
+    sys_max_hz=200_000_000,
+)  # boards/rf_pico_pio.py
+D_SET_UM = 21_544_346
+
+
+class NearOnly:
+    def __init__(self, grid):
+        self.near = grid.near
+
+
+def set_step(grid):
+    # A stepper on the set after its first two shots; each call is one more step from there.
+    b = pulse.Bisection(50_000_000, 10_000, grid=grid)
+    for _ in range(2):
+        b.feed(pulse.count(D_SET_UM, b.freq_hz))
+    iv, shots = b.iv, list(b.shots)
+
+    def step():
+        b.iv, b.shots, b.done = iv, list(shots), False
+        b._next()
+
+    return step
 
 
 def resolve():
@@ -79,7 +110,10 @@ def main():
         "bisection_us": per_call_us(bisection, 200),
         "float_bisection_us": per_call_us(float_bisection, 200),
         "resolve_us": per_call_us(resolve, 500),
-        "float_resolve_us": per_call_us(float_resolve, 500),
+        "heap_set_step_bytes": heap_of(set_step(PIO_SET)),
+        "set_step_us": per_call_us(set_step(PIO_SET), 100),
+        "near_step_us": per_call_us(set_step(NearOnly(PIO_SET)), 100),
+        "float_resolve_us": per_call_us(float_resolve, 20_000),  # short: many, for the timer
     }
     print(" ".join("%s=%s" % (k, out[k]) for k in sorted(out)))
 

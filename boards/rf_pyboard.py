@@ -12,7 +12,7 @@
 # sysclk / 4 and the timer runs at twice that. The prescaler alone gives only 84 MHz / k, whose
 # clock edges all fall on 84 MHz's (1.78 m apart), so the board also changes sysclk among the
 # supported settings from 48 MHz (below 36 MHz USB stops working; changing it while USB is in use
-# may upset USB, so measure from a script, or pass sysclks_hz=(168_000_000,)). That set holds 80
+# may upset USB, so measure from a script, or make(sysclks_hz=(168_000_000,))). That set holds 80
 # clocks of 1..84 MHz, and the bisection searches all of it at every step. Averaging and
 # calibration work as on every board.
 #
@@ -78,5 +78,6 @@ class TimerPort:
         return (self._stop - self._start) & _MASK
 
 
-def make(calibration_file="rf_cal.json"):
-    return device.Rangefinder(TimerPort(), calibration_file=calibration_file)
+def make(calibration_file="rf_cal.json", sysclks_hz=SYSCLKS_HZ):
+    port = TimerPort(grid=timer_grid(sysclks_hz))
+    return device.Rangefinder(port, calibration_file=calibration_file)

@@ -110,6 +110,11 @@ def make_vectors(seed=2026):
         ("bisection", 99_999_999, 100_000_000, 100_000, 0, "continuous"),
         ("bisection", 12_345_678, 50_000_000, 10_000, 0, "pll"),
         ("bisection", 3_210_000, 62_500_000, 1_000, 0, "pio"),
+        ("bisection", 21_544_346, 50_000_000, 10_000, 0, "pio-board"),
+        ("bisection", 1_000, 50_000_000, 10_000, 0, "pio-board"),
+        ("bisection", 46_415_888, 50_000_000, 1_000, 0, "sparse"),
+        ("bisection", 7_500_000, 50_000_000, 1_000, 0, "upto150"),
+        ("bisection", 12_345_678, 50_000_000, 5_000, 0, "si5351"),
         ("finc", 20_000_000, 100_000_000, 0, 1_000_000, "continuous"),
         ("fdec", 20_000_000, 100_000_000, 0, 1_000_000, "continuous"),
         ("single", 20_000_000, 100_000_000, 0, 0, "continuous"),
@@ -122,7 +127,7 @@ def make_vectors(seed=2026):
                 rng.randint(10**6, 2 * 10**9),
                 rng.randint(1, 10**6),
                 0,
-                rng.choice(["continuous", "continuous", "pll"]),
+                rng.choice(["continuous", "continuous", "pll", "pio-board", "sparse", "upto150"]),
             )
         )
         if runs[-1][0] != "bisection":

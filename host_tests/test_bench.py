@@ -24,3 +24,29 @@ def test_the_si5351_grid_meets_the_bound_beyond_a_metre():
         if row["distance_um"] >= 2_000_000:
             steps, width_um, status = row["si5351"]
             assert status == "ok" and steps <= s["bound_steps"]
+
+
+def sets():
+    if not hasattr(sets, "table"):
+        sets.table = bench.sets_table(targets=60)
+    return sets.table["rows"]
+
+
+def test_every_board_set_reaches_the_best_it_allows():
+    # Width within 1.05 (median) and 1.25 (p90) of max(sigma, the best the set allows).
+    for row in sets():
+        assert row["ratio_median"] <= 1.05, row
+        assert row["ratio_p90"] <= 1.25, row
+
+
+def test_every_board_set_takes_at_most_one_step_over_the_halving_bound():
+    # ceil(log2(W0 / W)) + 1 at the 90th percentile, never more than + 3.
+    for row in sets():
+        assert row["excess_steps_p90"] <= 1, row
+        assert row["excess_steps_max"] <= 3, row
+
+
+def test_near_alone_falls_short_on_the_rp2040_pll():
+    # What the whole-set search mends: near() around the aim misses splits other clocks make.
+    row = {r["set"]: r for r in sets()}["rp2040 pll /2"]
+    assert row["near_ratio_p90"] > 2

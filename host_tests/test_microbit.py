@@ -37,6 +37,35 @@ def R(d,f,df,w,u):
   r.combined_um,r.coarse_um,r.margin,p2-p1)
 """
 
+# A grid with split() as grids.Table has it, small enough for the board: of a few frequencies,
+# the one with the clock edge nearest the interval's middle (every frequency looked at).
+SPLIT_GRID = """
+class G:
+ def __init__(s,fs):
+  s.fs=fs
+ def near(s,f):
+  return [min(s.fs,key=lambda g:abs(g-f))]
+ def split(s,iv,f):
+  a,b,c,d=iv
+  m=a*d+c*b
+  q=2*b*d
+  best=None
+  for g in s.fs:
+   for j in (m*g//q,m*g//q+1):
+    if j*b>a*g and j*d<c*g:
+     e=abs(q*j-m*g)
+     if best is None or e*best[0]<best[1]*g:
+      best=(g,e)
+  return [] if best is None else [best[0]]
+def S(d,s):
+ b=pulse.Bisection(50000000,s,grid=G([30000000,33000000,40000000,47000000,50000000,64000000]))
+ while not b.done:
+  b.feed(pulse.count(d,b.freq_hz))
+ r=b.result
+ return '%s %d %d %d %s'%(r.status,r.steps,r.lo_um,r.hi_um,' '.join(['%d:%d'%x for x in r.shots]))
+"""
+SPLITS = [(d, s) for d in (1_000, 2_345_678, 12_345_678, 46_415_888) for s in (1_000, 100_000)]
+
 # The oracle's bisections on the continuous grid, and more at 50 MHz for 1 cm (m = 300, 9 steps).
 BISECTIONS = [c for c in RUNS if c[0] == "bisection" and c[5] == "continuous"] + [
     ("bisection", d, 50_000_000, 10_000, 0, "continuous")
@@ -127,6 +156,20 @@ def test_bisections_on_the_board_match_cpython(board):
     assert got == [run_case(case)[1] for case in BISECTIONS]
     # The paper's headline: 9 steps at 50 MHz for 1 cm, on the board as well.
     assert got[0].split()[:3] == ["bisection", "ok", "9"]
+
+
+def test_bisections_on_a_grid_that_splits_match_cpython(board):
+    # pulse.py asks a grid with split() for its choice: the same on the board's 1.9.2.
+    board.soft_reset()
+    board.run("import pulse")
+    board.run(SPLIT_GRID)
+    got = [board.call("S", d, s) for d, s in SPLITS]
+    from rangefinder import pulse
+
+    here = {"pulse": pulse}
+    exec(SPLIT_GRID, here)
+    assert got == [here["S"](d, s) for d, s in SPLITS]
+    assert len({line.split()[-1] for line in got}) > 1  # not one run over and over
 
 
 def test_resolves_on_the_board_match_cpython(board):

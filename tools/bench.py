@@ -21,6 +21,105 @@ from sizes import sizes  # noqa: E402
 from rangefinder import grids, plan, pulse, ranges, si5351, sim, sweep, vernier  # noqa: E402
 
 F0, SIGMA = 50_000_000, 10_000
+K_UM = 500 * pulse.SPEED_MM_S  # um per second of round trip
+
+
+class NearOnly:
+    # A grid seen through near() alone: the stepper as it was before it searched whole sets.
+    def __init__(self, grid):
+        self.near = grid.near
+
+
+def board_sets():
+    # Each board file's own set, built by the board file (against the fakes, which only stand in
+    # for the hardware modules they import), plus the plain RP2040 PLL sets.
+    sys.path[:0] = [os.path.join(ROOT, "host_tests", "fakes"), os.path.join(ROOT, "boards")]
+    import rf_cp_pico
+    import rf_esp32
+    import rf_pico_pio
+    import rf_pyboard
+
+    cpus = rf_cp_pico.pll_clocks_hz()
+    return {
+        "rp2040 pll /2": grids.rp2040_pll(divider=2),
+        "rp2040 pll /1": grids.rp2040_pll(divider=1, min_hz=18_000_000, max_hz=133_000_000),
+        "rf_pico_pio": rf_pico_pio.pio_grid(),
+        "rf_pyboard": rf_pyboard.timer_grid(),
+        "rf_cp_pico pio": rf_cp_pico.clock_grid(cpus, 2, cycles=2),
+        "rf_cp_pico pwm": rf_cp_pico.clock_grid(cpus, 3),
+        "rf_esp32 ledc": rf_esp32.ledc_grid(),
+        "rf_pico_si5351": si5351.Grid(min_hz=1_000_000, max_hz=60_000_000),
+        "rf_esp32 si5351": si5351.Grid(min_hz=1_000_000, max_hz=40_000_000),
+        "continuous <= 150 MHz": grids.Continuous(max_hz=150_000_000),
+    }
+
+
+def best_width_um(d_um, freqs):
+    # The best a set allows: a shot at every one of its frequencies, intersected (exact).
+    t = sim.Target(d_um)
+    a, b, c, d = 0, 1, 1, 0
+    for f in freqs:
+        n = t.count(f)
+        if n * b > a * f:
+            a, b = n, f
+        if (n + 1) * d < c * f:
+            c, d = n + 1, f
+    return -(-c * K_UM // d) - a * K_UM // b
+
+
+def run_on(grid, d_um):
+    # One bisection; returns (result, counts looked at per step).
+    b = pulse.Bisection(F0, SIGMA, grid=grid)
+    t = sim.Target(d_um)
+    looked = []
+    while not b.done:
+        b.feed(t.count(b.freq_hz))
+        if not b.done and hasattr(grid, "looked_at"):
+            looked.append(grid.looked_at)
+    return b.result, looked
+
+
+def percentile(values, q):
+    v = sorted(values)
+    return v[min(len(v) - 1, int(q * len(v)))]
+
+
+def sets_table(targets=120):
+    # Targets 0.5 .. 50 m, log-spaced: the width reached against max(sigma, the best the set
+    # allows), for the whole-set search and for near() alone, and the steps against
+    # ceil(log2(W0 / W)), W0 the first shot's interval.
+    rows = []
+    for name, grid in board_sets().items():
+        finite = hasattr(grid, "freqs_hz")
+        ratios, near_ratios, bests, excess, looked, near_ok = [], [], [], [], [], 0
+        for i in range(targets):
+            d = int(10 ** (5.69897 + 2 * i / (targets - 1)))  # 0.5 m .. 50 m
+            r, per_step = run_on(grid, d)
+            rn, _ = run_on(NearOnly(grid), d)
+            if finite:
+                best = best_width_um(d, grid.freqs_hz)
+            else:  # too many to list: a sample (the shots taken and the top 2000 Hz) bounds it
+                top = grid.max_hz if hasattr(grid, "max_hz") else grid.top_hz
+                sample = [f for f, _ in r.shots] + list(range(top - 2000, top + 1))
+                best = best_width_um(d, sample)
+            limit = max(SIGMA, best)
+            bests.append(best)
+            ratios.append(r.width_um / limit)
+            near_ratios.append(rn.width_um / limit)
+            near_ok += rn.status == "ok"
+            w0 = K_UM / r.shots[0][0]
+            excess.append(r.steps - max(0, math.ceil(math.log2(w0 / max(r.width_um, 1)))))
+            looked.extend(per_step)
+        rows.append({
+            "set": name, "frequencies": len(grid.freqs_hz) if finite else None,
+            "best_median_um": percentile(bests, 0.5), "best_p90_um": percentile(bests, 0.9),
+            "ratio_median": percentile(ratios, 0.5), "ratio_p90": percentile(ratios, 0.9),
+            "ratio_max": max(ratios), "near_ratio_median": percentile(near_ratios, 0.5),
+            "near_ratio_p90": percentile(near_ratios, 0.9),
+            "excess_steps_p90": percentile(excess, 0.9), "excess_steps_max": max(excess),
+            "looked_mean": sum(looked) / max(1, len(looked)), "looked_max": max(looked or [0]),
+        })  # fmt: skip
+    return {"f0_hz": F0, "sigma_um": SIGMA, "targets": targets, "rows": rows}
 
 
 def shots_table():
@@ -41,6 +140,7 @@ def shots_table():
             while not b.done:
                 b.feed(t.count(b.freq_hz))
             row[name] = (b.result.steps, b.result.width_um, b.result.status)
+        row["rp2040 best"] = best_width_um(d, grid_set["rp2040 pll /2"].freqs_hz)
         s = sweep.FInc(F0, g_hz)
         t = sim.Target(d)
         while not s.done:
@@ -107,7 +207,7 @@ def microbit_heap():
 
 
 def main():
-    out = {"shots": shots_table(), "float32": float32_vernier()}
+    out = {"shots": shots_table(), "sets": sets_table(), "float32": float32_vernier()}
     out["unix"] = micropython_figures([os.path.join(ROOT, ".venv", "bin", "micropython")])
     os.makedirs(os.path.join(ROOT, "build", "vectors"), exist_ok=True)  # run.mjs copies it in
     wasm_runner = os.path.join(ROOT, "wasm", "run.mjs")
@@ -121,6 +221,10 @@ def main():
     report(out)
 
 
+def _um(x):
+    return "%.1f mm" % (x / 1000) if x < 10_000_000 else "%.2f m" % (x / 1e6)
+
+
 def report(out):
     s = out["shots"]
     print(
@@ -129,12 +233,33 @@ def report(out):
         % (s["f0_hz"], s["sigma_um"], s["bound_steps"], s["finc_gap_hz"])
     )
     names = ["continuous", "rp2040 pll /2", "si5351", "finc"]
-    print("| distance | " + " | ".join(names) + " |")
-    print("|---:|" + "---|" * len(names))
+    print("| distance | " + " | ".join(names[:2]) + " | rp2040: best the set allows | "
+          + " | ".join(names[2:]) + " |")  # fmt: skip
+    print("|---:|" + "---|" * (len(names) + 1))
     for row in s["rows"]:
         cells = ["%d (%d um%s)" % (st, w, "" if status == "ok" else ", " + status)
                  for st, w, status in (row[n] for n in names)]  # fmt: skip
+        cells.insert(2, "%d um" % row["rp2040 best"])
         print("| %.2f m | %s |" % (row["distance_um"] / 1e6, " | ".join(cells)))
+    t = out["sets"]
+    print("\nBisection on each board's set, %d targets 0.5 .. 50 m, f0 = %d Hz, sigma = %d um: the"
+          " width reached against max(sigma, the best the set allows: a shot at every frequency,"
+          " intersected), searching the whole set and, beside it, near() alone (the stepper"
+          " before); steps over ceil(log2(W0/W)); counts looked at per step:"
+          % (t["targets"], t["f0_hz"], t["sigma_um"]))  # fmt: skip
+    print("| set | frequencies | best allowed, median (p90) | whole set: width / max(sigma, best)"
+          " median, p90, max | near() alone: median, p90 | extra steps p90, max |"
+          " counts looked at per step, mean (max) |")  # fmt: skip
+    print("|---|---:|---:|---|---|---|---|")
+    for r in t["rows"]:
+        bound = "" if r["frequencies"] else "<= "  # dense: a sample of the set bounds it
+        fmt = "| %s | %s | %s%s (%s%s) | %.2f, %.2f, %.2f | %.2f, %.2f | %+d, %+d | %.1f (%d) |"
+        print(fmt % (
+            r["set"], r["frequencies"] or "dense", bound, _um(r["best_median_um"]), bound,
+            _um(r["best_p90_um"]),
+            r["ratio_median"], r["ratio_p90"], r["ratio_max"], r["near_ratio_median"],
+            r["near_ratio_p90"], r["excess_steps_p90"], r["excess_steps_max"], r["looked_mean"],
+            r["looked_max"]))  # fmt: skip
     f = out["float32"]
     print("\nVernier N over %d random set-ups (f <= 2 GHz, D <= 100 m, df 1 kHz .. 30 MHz, exact "
           "1-mdeg phases): a float32 transcription got N wrong %d times, %d of them where the "
@@ -156,6 +281,9 @@ def report(out):
               m["heap_bisection_bytes"], m["bisection_us"], m["float_bisection_us"],
               m["bisection_us"] / m["float_bisection_us"], m["resolve_us"], m["float_resolve_us"],
               m["resolve_us"] / m["float_resolve_us"]))  # fmt: skip
+        print("  one step on the Pico PIO board's whole set (896 clocks): heap %d B, %.1f us"
+              " (near() alone: %.1f us)" % (m["heap_set_step_bytes"], m["set_step_us"],
+                                            m["near_step_us"]))  # fmt: skip
     if out.get("microbit"):
         print("\nmicro:bit (MicroPython 1.9.2 in QEMU), heap: "
               + ", ".join("%s %s B" % kv for kv in out["microbit"].items()))  # fmt: skip

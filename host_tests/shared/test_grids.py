@@ -68,3 +68,64 @@ def test_grids_refuse_what_no_clock_makes():
     raises(ValueError, "freq_hz", grids.Table([10, 20]).near, -1)
     raises(ValueError, "ints", grids.Table, [1.5, 2])
     raises(ValueError, "divider", grids.rp2040_pll, 1.5)
+
+
+def interval(d_um, shots):
+    # The exact interval of some shots at a target, as the stepper keeps it.
+    b = pulse.Bisection(shots[0], 1, grid=grids.Table(shots))
+    t = sim.Target(d_um)
+    for f in shots:
+        b.freq_hz = f
+        b.feed(t.count(f))
+    return b.iv
+
+
+def test_table_split_takes_the_edge_nearest_the_middle_of_any_frequency_and_count():
+    # 12 m: at 50 MHz the count is 4, T in [80, 100) ns, middle 90 ns. Of the set, 100 MHz has
+    # its 9th edge at 90 ns exactly; the aim (5/90 ns = 55.6 MHz) is far from every frequency.
+    g = grids.Table([30_000_000, 41_000_000, 50_000_000, 100_000_000])
+    iv = interval(12_000_000, [50_000_000])
+    assert g.split(iv, 55_555_556) == [100_000_000]
+    assert g.near(55_555_556) == g.freqs_hz  # near() offers all four, ascending
+
+
+def test_split_offers_nothing_where_no_edge_of_the_set_is_inside():
+    g = grids.Table([50_000_000, 100_000_000])
+    iv = interval(12_000_000, [50_000_000, 100_000_000])
+    assert g.split(iv, 50_000_000) == []
+
+
+def test_a_near_target_counts_zero_everywhere_and_stops_coarse_at_c_over_2_f_max():
+    g = grids.Table([40_000_000, 50_000_000, 100_000_000])
+    r = drive(pulse.Bisection(50_000_000, 10_000, grid=g), sim.Target(1_000_000))
+    assert r.status == pulse.COARSE
+    assert [n for _, n in r.shots] == [0, 0]
+    assert r.hi_um == -(-500 * pulse.SPEED_MM_S // 100_000_000)  # c / (2 f_max): 1.5 m
+
+
+def test_continuous_with_a_top_splits_with_any_count_below_it():
+    g = grids.Continuous(max_hz=150_000_000)
+    iv = interval(12_000_000, [50_000_000])
+    offered = g.split(iv, 55_555_556)
+    assert offered and all(f <= 150_000_000 for f in offered)
+    assert g.looked_at > 1  # more counts than the paper's N0 + 1
+    assert grids.Continuous().split(iv, 55_555_556) == [55_555_555, 55_555_556, 55_555_557]
+
+
+def test_divided_says_how_to_make_each_clock():
+    g = grids.Divided([84_000_000, 100_000_000], [1, 2, 3])
+    assert g.freqs_hz == [28_000_000, 42_000_000, 50_000_000, 84_000_000, 100_000_000]
+    assert g.setting(28_000_000) == (84_000_000, 3)
+    assert g.setting(50_000_000) == (100_000_000, 2)
+    raises(ValueError, "not a clock", g.setting, 12_345)
+    raises(ValueError, "dividers", grids.Divided, [84_000_000], [])
+    raises(ValueError, "min_hz", grids.Divided, [84_000_000], [1], 90_000_000)
+
+
+def test_the_pll_behind_state_machine_dividers_makes_the_slow_clocks():
+    g = grids.rp2040_pll(divider=2, min_hz=6_000_000, max_hz=100_000_000, sm_dividers=4,
+                         sys_min_hz=48_000_000)  # fmt: skip
+    assert g.setting(62_500_000) == (125_000_000, 2)
+    # 15.625 MHz: 31.25 MHz of system clock is below 48 MHz; 62.5 MHz (1500 MHz / 24) is not.
+    assert g.setting(15_625_000) == (62_500_000, 4)
+    assert min(g.freqs_hz) >= 6_000_000

@@ -1,17 +1,33 @@
 # One line per vector run, the same on every runtime: the cross-runtime tests compare these
 # lines, and on CPython the oracle checks each run.
 
-from rangefinder import grids, multifreq, run, sim, vernier
+from rangefinder import grids, multifreq, run, si5351, sim, vernier
 
 _GRIDS = {}
+
+
+def _make(name):
+    if name == "pll":
+        return grids.rp2040_pll()
+    if name == "pio":  # the PIO counting loop takes 2 system clocks per count
+        return grids.rp2040_pll(divider=2)
+    if name == "pio-board":  # boards/rf_pico_pio.py: behind the state machine's dividers too
+        return grids.rp2040_pll(divider=2, min_hz=6_000_000, max_hz=100_000_000, sm_dividers=4,
+                                sys_min_hz=48_000_000, sys_max_hz=200_000_000)  # fmt: skip
+    if name == "sparse":  # a few clocks behind whole dividers of two sources
+        return grids.Divided([84_000_000, 100_000_000], [1, 2, 3, 5, 7])
+    if name == "upto150":
+        return grids.Continuous(max_hz=150_000_000)
+    if name == "si5351":
+        return si5351.Grid(min_hz=1_000_000, max_hz=60_000_000)
+    raise ValueError(name)
 
 
 def grid(name):
     if name == "continuous":
         return None
     if name not in _GRIDS:
-        # "pio": the PIO counting loop takes 2 system clocks per count.
-        _GRIDS[name] = grids.rp2040_pll(divider={"pll": 1, "pio": 2}[name])
+        _GRIDS[name] = _make(name)
     return _GRIDS[name]
 
 
