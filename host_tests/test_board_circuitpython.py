@@ -119,3 +119,20 @@ def test_with_the_pwm_clock_the_frequency_is_read_back():
 def test_countio_needs_a_channel_b_pin():
     with pytest.raises(ValueError, match="channel B"):
         countio.Counter(board.GP6, edge=countio.Edge.RISE)
+
+
+def test_the_pwm_set_is_every_cpu_clock_over_every_whole_top():
+    # pwmio at divider 1: f = F / (TOP + 1), TOP + 1 = k in 3..8 (below F / 2 for the B pin).
+    world.reset()
+    grid = rf_cp_pico.make(calibration_file=None, clock="pwm").pulse_port.grid
+    expected = set()
+    for khz in range(48_000, 133_001):
+        try:
+            microcontroller.cpu.frequency = khz * 1000
+        except ValueError:
+            continue
+        for k in range(3, 9):
+            f, rem = divmod(microcontroller.cpu.frequency, k)
+            if not rem and f >= 1_000_000:
+                expected.add(f)
+    assert set(grid.freqs_hz) == expected

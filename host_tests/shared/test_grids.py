@@ -129,3 +129,22 @@ def test_the_pll_behind_state_machine_dividers_makes_the_slow_clocks():
     # 15.625 MHz: 31.25 MHz of system clock is below 48 MHz; 62.5 MHz (1500 MHz / 24) is not.
     assert g.setting(15_625_000) == (62_500_000, 4)
     assert min(g.freqs_hz) >= 6_000_000
+
+
+class NearOnly:
+    # A grid of someone else's, with near() and nothing more.
+    def __init__(self, freqs_hz):
+        self.table = grids.Table(freqs_hz)
+
+    def near(self, freq_hz):
+        return self.table.near(freq_hz)
+
+
+def test_a_grid_with_near_alone_still_works_and_keeps_true_bounds():
+    freqs = [30_000_000, 41_000_000, 50_000_000, 100_000_000]
+    r = drive(pulse.Bisection(50_000_000, 10_000, grid=NearOnly(freqs)), sim.Target(12_000_000))
+    assert r.lo_um <= 12_000_000 <= r.hi_um
+    assert all(f in freqs for f, _ in r.shots)
+    whole = drive(pulse.Bisection(50_000_000, 10_000, grid=grids.Table(freqs)),
+                  sim.Target(12_000_000))  # fmt: skip
+    assert whole.width_um <= r.width_um
