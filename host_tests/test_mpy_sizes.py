@@ -21,6 +21,7 @@ BUDGETS = {
     "rangefinder/device_async.py": 512,  # 385
     "rangefinder/grids.py": 2752,  # 989; 2273 with the whole-set search and Divided (raised then)
     "rangefinder/gum.py": 3712,  # 3063
+    "rangefinder/jitter.py": 3712,  # 3102 when it came
     "rangefinder/multifreq.py": 2048,  # 1683
     "rangefinder/phasecal.py": 512,  # 421
     "rangefinder/plan.py": 1344,  # 1069
@@ -33,9 +34,10 @@ BUDGETS = {
     "rangefinder/vernier.py": 1856,  # 1494
 }
 # A module added since gets this until it is given its own budget above (the largest module,
-# device.py, was 3519 B). All of lib/ together was 22059 B.
+# device.py, was 3519 B). All of lib/ together was 22059 B; 28705 B with the whole-set search and
+# jitter.py (raised then).
 NEW_MODULE_BUDGET = 4096
-TOTAL_BUDGET = 26 * 1024
+TOTAL_BUDGET = 32 * 1024
 
 
 def mpy_sizes(tmp_path):

@@ -57,6 +57,7 @@ class Result:
         self.hi_um = -(-c * k // d)
         self.width_um = self.hi_um - self.lo_um
         self.distance_um = (k * (a * d + c * b) + b * d) // (2 * b * d)
+        self.u_um = self.width_um * 289 // 1000  # GUM: rectangular, width / sqrt(12)
 
     def __repr__(self):
         return "<%s %s: %d um in [%d, %d], %d shots>" % (

@@ -6,13 +6,22 @@ from .sweep import FDec, FInc, Single
 METHODS = ("bisection", "finc", "fdec", "single")
 
 
-def stepper(
-    f0_hz, sigma_um=None, method="bisection", gap_hz=None, grid=None, speed_mm_s=SPEED_MM_S
-):
+def stepper(f0_hz, sigma_um=None, method="bisection", gap_hz=None, grid=None,
+            speed_mm_s=SPEED_MM_S, jitter_ps=0, jitter="uniform", shots=None):  # fmt: skip
+    # jitter_ps, jitter, shots: the stop-time jitter and the most shots to take (jitter.py).
     if method == "bisection":
+        if jitter_ps or shots is not None or jitter != "uniform":
+            from .jitter import Bisection as Jittered  # only where it is asked for
+
+            return Jittered(f0_hz, sigma_um, speed_mm_s, grid, jitter_ps, jitter, shots)
         return Bisection(f0_hz, sigma_um, speed_mm_s, grid)
-    if grid is not None and method != "bisection":
-        raise ValueError("grid is only used by method 'bisection', got method %r" % (method,))
+    given = (("grid", grid, None), ("jitter_ps", jitter_ps, 0), ("jitter", jitter, "uniform"),
+             ("shots", shots, None))  # fmt: skip
+    for name, value, default in given:
+        if value != default:
+            raise ValueError(
+                "%s is only used by method 'bisection', got method %r" % (name, method)
+            )
     if method in ("finc", "fdec"):
         if gap_hz is None:
             raise ValueError("gap_hz is needed for method %r" % (method,))
@@ -22,18 +31,11 @@ def stepper(
     raise ValueError("method must be one of %s, got %r" % (", ".join(METHODS), method))
 
 
-def measure(
-    count_at,
-    f0_hz,
-    sigma_um=None,
-    method="bisection",
-    gap_hz=None,
-    grid=None,
-    speed_mm_s=SPEED_MM_S,
-):
+def measure(count_at, f0_hz, sigma_um=None, method="bisection", gap_hz=None, grid=None,
+            speed_mm_s=SPEED_MM_S, jitter_ps=0, jitter="uniform", shots=None):  # fmt: skip
     # count_at(freq_hz) takes one shot and returns the count, or (count, actual_hz) when the clock
     # it ran at differs from the one asked for. Every stepper ends in a bounded number of shots.
-    s = stepper(f0_hz, sigma_um, method, gap_hz, grid, speed_mm_s)
+    s = stepper(f0_hz, sigma_um, method, gap_hz, grid, speed_mm_s, jitter_ps, jitter, shots)
     while not s.done:
         got = count_at(s.freq_hz)
         if isinstance(got, (tuple, list)):

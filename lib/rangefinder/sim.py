@@ -37,7 +37,8 @@ class Rng:
 
 class Target:
     # A target at distance_um. count(freq_hz) is one counter shot: floor((T + delay + jitter) * f),
-    # T = 2d/c, delay_ps fixed, jitter uniform in [-jitter_ps, jitter_ps], never below zero.
+    # T = 2d/c, delay_ps fixed, never below zero; the jitter uniform in [-jitter_ps, jitter_ps],
+    # or (jitter="gauss") normal with standard deviation jitter_ps, cut at 6 of them.
     # phase(freq_hz) is one phase-meter reading in millidegrees: the model phase of T + delay at f
     # (so a delay gives each frequency its own offset), plus offset_mdeg and noise of standard
     # deviation phase_noise_mdeg.
@@ -48,6 +49,7 @@ class Target:
         delay_ps=0,
         jitter_ps=0,
         seed=1,
+        jitter="uniform",
         phase_noise_mdeg=0,
         offset_mdeg=0,
     ):
@@ -57,14 +59,17 @@ class Target:
             raise ValueError("delay_ps must be an int >= 0, got %r" % (delay_ps,))
         if speed_mm_s <= 0:
             raise ValueError("speed_mm_s must be > 0, got %r" % (speed_mm_s,))
-        if jitter_ps < 0:
-            raise ValueError("jitter_ps must be >= 0, got %r" % (jitter_ps,))
+        if not isinstance(jitter_ps, int) or jitter_ps < 0:
+            raise ValueError("jitter_ps must be an int >= 0, got %r" % (jitter_ps,))
+        if jitter not in ("uniform", "gauss"):
+            raise ValueError("jitter must be 'uniform' or 'gauss', got %r" % (jitter,))
         if phase_noise_mdeg < 0:
             raise ValueError("phase_noise_mdeg must be >= 0, got %r" % (phase_noise_mdeg,))
         self.distance_um = distance_um
         self.speed_mm_s = speed_mm_s
         self.delay_ps = delay_ps
         self.jitter_ps = jitter_ps
+        self.jitter = jitter
         self.phase_noise_mdeg = phase_noise_mdeg
         self.offset_mdeg = offset_mdeg
         self.rng = Rng(seed)
@@ -76,7 +81,9 @@ class Target:
             raise ValueError("freq_hz must be > 0, got %r" % (freq_hz,))
         self.shots += 1
         extra_ps = self.delay_ps
-        if self.jitter_ps:
+        if self.jitter_ps and self.jitter == "gauss":
+            extra_ps += self.rng.gauss(self.jitter_ps)
+        elif self.jitter_ps:
             extra_ps += self.rng.uniform(-self.jitter_ps, self.jitter_ps)
         return max(0, self._time(extra_ps) * freq_hz // (_PS * self.speed_mm_s))
 
