@@ -159,7 +159,24 @@ def make_vectors(seed=2026):
         reach = 500 * SPEED_LIGHT // coarsest  # the range of the longest synthetic wavelength
         for _ in range(10):
             ladders.append((rng.randint(1000, reach - 1000), freqs, 0, 0))
+    # Runs under jitter (the stepper's own output: the same on every runtime). Near targets, far
+    # ones, both laws, the widened bisection alone (shots 0) and dithered, on three grids.
+    jitters = []
+    for _ in range(12):
+        jitters.append(
+            (
+                rng.randint(500_000, 50_000_000),
+                50_000_000,
+                30_000,
+                rng.choice([50, 300, 1000]),
+                rng.choice(["uniform", "gauss"]),
+                rng.choice([0, 60, 200]),
+                rng.choice(["continuous", "pio-board", "si5351"]),
+                rng.randint(1, 10**6),
+            )
+        )
     return {
+        "JITTERS": jitters,
         "COUNTS": counts,
         "SINGLES": singles,
         "RUNS": runs,

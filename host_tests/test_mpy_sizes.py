@@ -21,7 +21,7 @@ BUDGETS = {
     "rangefinder/device_async.py": 512,  # 385
     "rangefinder/grids.py": 2752,  # 989; 2273 with the whole-set search and Divided (raised then)
     "rangefinder/gum.py": 3712,  # 3063
-    "rangefinder/jitter.py": 3712,  # 3102 when it came
+    "rangefinder/jitter.py": 5376,  # 4447 with the dither and the jitter sweep
     "rangefinder/multifreq.py": 2048,  # 1683
     "rangefinder/phasecal.py": 512,  # 421
     "rangefinder/plan.py": 1344,  # 1069

@@ -10,9 +10,8 @@ import shutil
 import subprocess
 
 import pytest
+import vector_runs
 from conftest import HERE, ROOT
-from vector_runs import ladder_case, resolve_case, run_case
-from vectors import LADDERS, RESOLVES, RUNS
 
 WASM = os.path.join(ROOT, "wasm")
 RUNNER = os.path.join(WASM, "run.mjs")
@@ -81,10 +80,7 @@ def test_shared_tests_pass_on_wasm(node):
 def test_vector_runs_are_identical_on_wasm(node):
     p = wasm(node, os.path.join(HERE, "shared", "vector_runs.py"))
     assert p.returncode == 0, p.stderr[-3000:]
-    expected = [run_case(case)[1] for case in RUNS]
-    expected += [resolve_case(case)[1] for case in RESOLVES]
-    expected += [ladder_case(case)[1] for case in LADDERS]
-    assert p.stdout.splitlines() == expected
+    assert p.stdout.splitlines() == vector_runs.lines()
 
 
 def test_runner_fails_when_a_test_fails(node, tmp_path):

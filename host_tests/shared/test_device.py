@@ -216,3 +216,45 @@ def test_device_checks_what_it_is_asked():
     raises(ValueError, "average", rf.measure_phase, F, DF, average=0)
     raises(ValueError, "f0_hz", rf.calibrate, 1000)
     raises(ValueError, "freqs_hz", rf.read_phases, [])
+
+
+def test_calibration_measures_the_jitter_and_measure_uses_it():
+    target = sim.Target(1_000_000, delay_ps=2000, jitter_ps=300, seed=5)
+    rf = rf_for(target)
+    saved = rf.calibrate(1_000_000, F0, SIGMA, average=1)
+    assert 200 <= rf.jitter_ps <= 400 and rf.jitter == "uniform"
+    assert saved["jitter"] == [rf.jitter_ps, "uniform"]
+    target.distance_um = 12_345_678
+    r = rf.measure(F0, SIGMA)
+    assert r.jitter_ps == rf.jitter_ps  # the stored jitter, unless told otherwise
+    assert not hasattr(rf.measure(F0, SIGMA, jitter_ps=0), "jitter_ps")  # the plain bisection
+
+
+def test_the_jitter_is_saved_and_loaded():
+    path = HERE + "/../../build/test_device_jitter.json"
+    rf = rf_for(
+        sim.Target(1_000_000, jitter_ps=100, jitter="gauss", seed=2), calibration_file=path
+    )
+    rf.calibrate(1_000_000, F0, SIGMA, average=1, jitter="gauss")
+    again = rf_for(sim.Target(1), calibration_file=path)
+    assert (again.jitter_ps, again.jitter) == (rf.jitter_ps, "gauss") and rf.jitter_ps > 0
+
+
+def test_a_dithered_measurement_through_the_device_is_finer_than_the_jitter():
+    rf = rf_for(sim.Target(12_345_678, jitter_ps=300, seed=9))
+    r = rf.measure(F0, 30_000, jitter_ps=300, shots=200)
+    assert len(r.shots) == 200 and r.dithered > 150
+    assert r.lo_um <= 12_345_678 <= r.hi_um
+    assert abs(r.distance_um - 12_345_678) <= 3 * r.u_um
+    assert r.u_um < 10_000  # 300 ps is 45 mm
+
+
+def test_shots_and_average_do_not_mix():
+    rf = rf_for(sim.Target(1_000_000))
+    raises(ValueError, "average", rf.measure, F0, SIGMA, average=3, shots=100)
+
+
+def test_a_board_without_jitter_calibrates_to_none():
+    rf = rf_for(sim.Target(1_000_000, delay_ps=2000))
+    rf.calibrate(1_000_000, F0, SIGMA, average=1)
+    assert rf.jitter_ps == 0

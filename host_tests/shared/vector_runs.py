@@ -76,15 +76,32 @@ def ladder_case(case):
     )
 
 
-def main():
-    from vectors import LADDERS, RESOLVES, RUNS
+def jitter_case(case):
+    # A run under stop-time jitter: the widened bisection, then the dither (jitter.py).
+    d_um, f0_hz, sigma_um, jitter_ps, kind, shots, grid_name, seed = case
+    target = sim.Target(d_um, jitter_ps=jitter_ps, jitter=kind, seed=seed)
+    r = run.measure(target.count, f0_hz, sigma_um, grid=grid(grid_name), jitter_ps=jitter_ps,
+                    jitter=kind, shots=shots or None)  # fmt: skip
+    return r, "%s %d %d %d %d %d %d %d" % (
+        r.status, len(r.shots), r.dithered, r.lo_um, r.hi_um, r.distance_um, r.u_um,
+        r.shots[-1][0],
+    )  # fmt: skip
 
-    for case in RUNS:
-        print(run_case(case)[1])
-    for case in RESOLVES:
-        print(resolve_case(case)[1])
-    for case in LADDERS:
-        print(ladder_case(case)[1])
+
+def lines():
+    # Every vector's line, in order: what each runtime prints.
+    from vectors import JITTERS, LADDERS, RESOLVES, RUNS
+
+    out = [run_case(case)[1] for case in RUNS]
+    out += [resolve_case(case)[1] for case in RESOLVES]
+    out += [ladder_case(case)[1] for case in LADDERS]
+    out += [jitter_case(case)[1] for case in JITTERS]
+    return out
+
+
+def main():
+    for line in lines():
+        print(line)
 
 
 if __name__ == "__main__":

@@ -89,7 +89,9 @@ class Rangefinder:
         self.ticks_ms = ticks_ms or _ticks_ms
         self.ticks_diff = ticks_diff or _ticks_diff
         self.sleep_ms = sleep_ms or _sleep_ms
-        self.offsets = {}  # "pulse:<method>" -> um, "phase:<freq_hz>" -> mdeg
+        self.offsets = {}  # "pulse:<method>:<f0>" -> um, "phase:<freq_hz>" -> mdeg
+        self.jitter_ps = 0  # the stop-time jitter the bisection assumes (calibrate measures it)
+        self.jitter = "uniform"
         self._pending = None
         if calibration_file:
             self.load()
@@ -138,13 +140,25 @@ class Rangefinder:
             readings.append(reading)
         self._last = (readings, actual_hz)
 
-    def _pulse(self, f0_hz, sigma_um, method, gap_hz, average):
+    def _jitter_model(self, method, jitter_ps, jitter, shots, average):
+        # (jitter_ps, jitter, shots) for the stepper: what is asked, else what calibrate found
+        # (for the bisection; the other methods take none).
+        if shots is not None and average != 1:
+            raise ValueError("average must be 1 with shots: each shot is one dithered reading")
+        if method == "bisection":
+            jitter_ps = self.jitter_ps if jitter_ps is None else jitter_ps
+            jitter = self.jitter if jitter is None else jitter
+        return jitter_ps or 0, jitter or "uniform", shots
+
+    def _pulse(self, f0_hz, sigma_um, method, gap_hz, average, jitter_ps=None, jitter=None,
+               shots=None):  # fmt: skip
         port = self.pulse_port
         if port is None:
             raise ValueError("this Rangefinder has no pulse_port")
         _check_average(average)
         grid = port.grid if method == "bisection" else None
-        s = stepper(f0_hz, sigma_um, method, gap_hz, grid, self.speed_mm_s)
+        model = self._jitter_model(method, jitter_ps, jitter, shots, average)
+        s = stepper(f0_hz, sigma_um, method, gap_hz, grid, self.speed_mm_s, *model)
         while not s.done:
             yield from self._read(s.freq_hz, port, average)
             readings, actual_hz = self._last
@@ -170,9 +184,11 @@ class Rangefinder:
         self._result = r
 
     def measure(self, f0_hz, sigma_um=None, method="bisection", gap_hz=None, average=1,
-                raise_timeout=False):  # fmt: skip
+                raise_timeout=False, jitter_ps=None, jitter=None, shots=None):  # fmt: skip
         # A pulsed measurement; average: shots per frequency (their median count is fed).
-        for _ in self._pulse(f0_hz, sigma_um, method, gap_hz, average):
+        # jitter_ps, jitter: the stop-time jitter (None: what calibrate measured); shots: the
+        # most shots in all, the rest of them dithered finer than the jitter (jitter.py).
+        for _ in self._pulse(f0_hz, sigma_um, method, gap_hz, average, jitter_ps, jitter, shots):
             self.sleep_ms(0)
         return self._finish(raise_timeout)
 
@@ -233,9 +249,12 @@ class Rangefinder:
         return vernier.resolve(p1, p2, f1, f2 - f1, self.speed_mm_s, window, u_phase_mdeg)
 
     def calibrate(self, known_um, f0_hz=None, sigma_um=None, method="bisection", freqs_hz=(),
-                  average=8):  # fmt: skip
+                  average=8, jitter="uniform", shots=200):  # fmt: skip
         # With the target at known_um: the pulse offset of `method` and the phase offset of every
-        # frequency in freqs_hz. Saved to calibration_file if there is one.
+        # frequency in freqs_hz. For the bisection also the stop-time jitter, of law `jitter`
+        # ("uniform" or "gauss"; None: not measured), from the counts' spread across the stop
+        # time (jitter.Spread); with jitter found, the offset comes from a measurement dithered
+        # over `shots`. Saved to calibration_file if there is one.
         if known_um < 0:
             raise ValueError("known_um must be >= 0, got %r" % (known_um,))
         if f0_hz is None and not freqs_hz:
@@ -245,12 +264,23 @@ class Rangefinder:
             kept = self.offsets
             self.offsets = {k: v for k, v in kept.items() if not k.startswith("pulse:")}
             try:
-                r = self.measure(f0_hz, sigma_um, method, average=average, raise_timeout=True)
+                r = self.measure(f0_hz, sigma_um, method, average=average, raise_timeout=True,
+                                 jitter_ps=0)  # fmt: skip
+                if r.status != pulse.OK:
+                    raise ValueError("calibration at %d um failed: status %s"
+                                     % (known_um, r.status))  # fmt: skip
+                found = None
+                if method == "bisection" and jitter is not None:
+                    found = (self._spread(r, f0_hz, jitter), jitter)
+                    if found[0]:
+                        r = self.measure(f0_hz, sigma_um, jitter_ps=found[0], jitter=jitter,
+                                         shots=shots, raise_timeout=True)  # fmt: skip
             finally:
                 self.offsets = kept
-            if r.status != pulse.OK:
-                raise ValueError("calibration at %d um failed: status %s" % (known_um, r.status))
             self.offsets[key] = r.distance_um - known_um
+            if found is not None:
+                self.jitter_ps, self.jitter = found
+                self.offsets["jitter"] = list(found)
         if freqs_hz:
             kept = self.offsets
             self.offsets = {k: v for k, v in kept.items() if not k.startswith("phase:")}
@@ -263,6 +293,26 @@ class Rangefinder:
         if self.calibration_file:
             self.save()
         return dict(self.offsets)
+
+    def _spread(self, r, f0_hz, kind):
+        # The jitter, by jitter.Spread across the stop time of result r (blocking).
+        from . import jitter
+
+        k = self.speed_mm_s
+        center = 2 * r.distance_um * 1_000_000_000_000 // k + 1
+        span = max(2 * r.width_um * 1_000_000_000_000 // k, 100_000)  # >= 100 ps
+        sweep = jitter.Spread(center, span, f0_hz, self.pulse_port.grid, kind, per_edge=32)
+        while not sweep.done:
+            for _ in self._read(sweep.freq_hz, self.pulse_port, 1):
+                self.sleep_ms(0)
+            readings, actual_hz = self._last
+            if readings is None:
+                raise TimeoutError("no echo within %d ms while measuring the jitter"
+                                   % self.timeout_ms)  # fmt: skip
+            if readings[0] >= self.pulse_port.max_count:
+                raise ValueError("calibration failed: the counter overflowed")
+            sweep.feed(readings[0], actual_hz)
+        return sweep.jitter_ps
 
     def save(self):
         import json
@@ -286,6 +336,9 @@ class Rangefinder:
         except ValueError:  # a file cut short (power lost while saving): calibrate again
             offsets = {}
         self.offsets = offsets if isinstance(offsets, dict) else {}
+        saved = self.offsets.get("jitter")
+        if isinstance(saved, list) and len(saved) == 2:
+            self.jitter_ps, self.jitter = saved
 
 
 def _pulse_key(method, f0_hz):

@@ -68,6 +68,27 @@ def isqrt(n):
     return x
 
 
+def edge_near(t_fs, f0_hz, grid, reach_fs):
+    # (j, f): the clock edge j/f nearest t of what the grid offers within reach_fs of it, or None.
+    # grid None: every whole Hz, around the count f0 gives at t.
+    j0 = max(1, (t_fs * f0_hz + _FS // 2) // _FS)
+    aim = max(1, (j0 * _FS + t_fs // 2) // max(t_fs, 1))
+    if grid is None:
+        offered = [g for g in (aim - 1, aim, aim + 1) if g > 0]
+    elif hasattr(grid, "split"):
+        h = max(reach_fs, 1)
+        offered = grid.split((max(0, t_fs - h), _FS, t_fs + h, _FS), aim)
+    else:
+        offered = grid.near(aim)
+    best = None
+    for f in offered:
+        j = max(1, (t_fs * f + _FS // 2) // _FS)
+        err = abs(j * _FS // f - t_fs)
+        if err <= reach_fs and (best is None or err < best[0]):
+            best = (err, j, f)
+    return None if best is None else best[1:]
+
+
 class Result(pulse.Result):
     # pulse.Result with the distance from the dither's estimate where there is one, and u_um,
     # its standard uncertainty (GUM): from the dither where it ran, else the bounds' (a
@@ -156,8 +177,8 @@ class Bisection(pulse.Bisection):
         if self.estimate_fs is not None:
             return self._aim()
         lo, hi = self._bounds_fs()
-        if self.widen_fs and self.max_shots and hi - lo <= 2 * (self.widen_fs + self.j_fs):
-            return self._dither()  # near the jitter's size: the bisection's splits tell little
+        if self.widen_fs and hi - lo <= 2 * (self.widen_fs + self.j_fs):
+            return self._end(OK)  # near the jitter's size the splits tell little: dither now
         pulse.Bisection._next(self)
 
     def _end(self, status):
@@ -183,27 +204,11 @@ class Bisection(pulse.Bisection):
         self._aim()
 
     def _aim(self):
-        # The clock edge nearest the estimate, of what the grid offers.
-        t = self.estimate_fs
-        f0 = self.shots[0][0]
-        aim = max(1, (max(1, (t * f0 + _FS // 2) // _FS) * _FS + t // 2) // max(t, 1))
-        if self.grid is None:
-            offered = [g for g in (aim - 1, aim, aim + 1) if g > 0]
-        elif hasattr(self.grid, "split"):
-            h = max(self.widen_fs + self.j_fs, 1)
-            offered = self.grid.split((max(0, t - h), _FS, t + h, _FS), aim)
-        else:
-            offered = self.grid.near(aim)
-        best = None
-        for f in offered:
-            j = max(1, (t * f + _FS // 2) // _FS)
-            err = abs(j * _FS // f - t)
-            if best is None or err < best[0]:
-                best = (err, j, f)
-        if best is None:
-            return self._end(COARSE)
-        self._edge = best[1:]
-        self.freq_hz = best[2]
+        edge = edge_near(self.estimate_fs, self.shots[0][0], self.grid, self.widen_fs + self.j_fs)
+        if edge is None:
+            return self._end(COARSE)  # no clock edge of the set within the jitter's reach
+        self._edge = edge
+        self.freq_hz = edge[1]
 
     def u_fs(self):
         # The dither's standard uncertainty of T: 1 / sqrt(sum of the information its shots
@@ -216,3 +221,95 @@ class Bisection(pulse.Bisection):
         if not s:
             return None
         return -(-(_ONE // 2) * self.j_fs // isqrt(s))
+
+
+class Spread:
+    # Measures the stop-time jitter of a target that stays put: a sweep of clock edges across the
+    # stop time, `per_edge` shots at each. The fraction p of shots whose count reaches an edge
+    # traces F, and the integral of p (1 - p) over the edges is J / 3 (uniform) or J / sqrt(pi)
+    # (gauss). The sweep doubles its span until p is 1 at its first edge and 0 at its last, and
+    # narrows it around the step where no edge sees both outcomes, down to 2 ps between edges
+    # (then the jitter is 0 to this resolution); 7 sweeps at most. A last sweep spans the step
+    # alone, for a finer estimate.
+    # Sans-I/O, as the steppers: freq_hz, feed(count, actual_hz), done, then jitter_ps.
+    def __init__(self, center_fs, span_fs, f0_hz, grid=None, jitter=UNIFORM, edges=16,
+                 per_edge=16):  # fmt: skip
+        if jitter not in (UNIFORM, GAUSS):
+            raise ValueError("jitter must be 'uniform' or 'gauss', got %r" % (jitter,))
+        for name, v in (("center_fs", center_fs), ("span_fs", span_fs), ("f0_hz", f0_hz)):
+            positive(name, v)
+        if not isinstance(edges, int) or edges < 3:
+            raise ValueError("edges must be an int >= 3, got %r" % (edges,))
+        positive("per_edge", per_edge)
+        self.f0_hz, self.grid, self.jitter = f0_hz, grid, jitter
+        self.edges, self.per_edge = edges, per_edge
+        self.center_fs, self.span_fs = center_fs, span_fs
+        self.sweeps = 0
+        self.zoomed = False
+        self.done = False
+        self.jitter_ps = None
+        self._plan()
+
+    def _plan(self):
+        # The edges of one sweep, each as (j, f, edge_fs); ascending, no repeats.
+        plan = {}
+        step = 2 * self.span_fs // (self.edges - 1)
+        for i in range(self.edges):
+            t = max(1, self.center_fs - self.span_fs + i * step)
+            edge = edge_near(t, self.f0_hz, self.grid, max(step, 1))
+            if edge is not None:
+                j, f = edge
+                plan[j * _FS // f] = (j, f)
+        self._plan_edges = sorted(plan.items())
+        self._counts = [0] * len(self._plan_edges)
+        self._shot = 0
+        self.sweeps += 1
+        if len(self._plan_edges) < 3:
+            raise ValueError(
+                "the grid has too few clock edges near %d fs to sweep" % self.center_fs
+            )
+        self.freq_hz = self._plan_edges[0][1][1]
+
+    def feed(self, count, actual_hz=None):
+        if self.done:
+            raise ValueError("feed: the sweep is done")
+        if not isinstance(count, int) or count < 0:
+            raise ValueError("count must be an int >= 0, got %r" % (count,))
+        i = self._shot // self.per_edge
+        self._counts[i] += count >= self._plan_edges[i][1][0]
+        self._shot += 1
+        if self._shot < self.per_edge * len(self._plan_edges):
+            self.freq_hz = self._plan_edges[self._shot // self.per_edge][1][1]
+            return
+        self._settle()
+
+    def _settle(self):
+        m, n = self.per_edge, self._counts
+        edges = [e for e, _ in self._plan_edges]
+        if self.sweeps < 7 and (n[0] < m or n[-1] > 0):  # the sweep missed a side: wider
+            self.span_fs *= 2
+            return self._plan()
+        if not [c for c in n if 0 < c < m]:  # one step between two edges
+            i = max(i for i in range(len(n)) if n[i] == m)
+            gap = edges[i + 1] - edges[i]
+            if gap <= 2000 or self.sweeps >= 7:  # under 2 ps apart: no jitter to speak of
+                self.jitter_ps = 0
+                self.done = True
+                return None
+            self.center_fs, self.span_fs = (edges[i] + edges[i + 1]) // 2, gap // 2  # narrower
+            return self._plan()
+        # The trapezoid rule over the edges; p (1 - p) from m shots is low by (m - 1) / m.
+        area = moment = 0
+        for i in range(len(n) - 1):
+            g = n[i] * (m - n[i]) + n[i + 1] * (m - n[i + 1])
+            area += g * (edges[i + 1] - edges[i])
+            moment += g * (edges[i + 1] - edges[i]) * (edges[i] + edges[i + 1]) // 2
+        scale = 3_000_000 if self.jitter == UNIFORM else 1_772_454  # 3, sqrt(pi), times 1e6
+        j_fs = area * scale // (2 * m * max(m - 1, 1) * 1_000_000)
+        if not self.zoomed and j_fs:
+            # Once more, the edges across the step alone (3 J wide each side): finer.
+            self.zoomed = True
+            self.center_fs, self.span_fs = moment // area, 3 * j_fs
+            return self._plan()
+        self.jitter_ps = (j_fs + 500) // 1000
+        self.done = True

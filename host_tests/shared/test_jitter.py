@@ -1,0 +1,123 @@
+# The bisection under stop-time jitter (jitter.py): widened bounds, the dither, the jitter sweep.
+
+from expect import drive, raises
+
+from rangefinder import grids, jitter, pulse, sim
+
+F0, SIGMA = 50_000_000, 30_000
+C = pulse.SPEED_MM_S
+
+
+def run(d_um, jitter_ps, kind="uniform", shots=None, seed=1, grid=None):
+    target = sim.Target(d_um, jitter_ps=jitter_ps, jitter=kind, seed=seed)
+    b = jitter.Bisection(F0, SIGMA, grid=grid, jitter_ps=jitter_ps, jitter=kind, shots=shots)
+    return drive(b, target)
+
+
+def ps_as_um(ps):
+    return ps * C // 2_000_000_000  # c t / 2, t in ps, in um
+
+
+def test_no_jitter_is_the_plain_bisection_shot_for_shot():
+    for d in (1, 1_234_567, 12_345_678, 46_415_888):
+        for grid in (None, grids.rp2040_pll(divider=2)):
+            plain = drive(pulse.Bisection(F0, SIGMA, grid=grid), sim.Target(d))
+            r = drive(jitter.Bisection(F0, SIGMA, grid=grid), sim.Target(d))
+            assert (r.shots, r.status, r.lo_um, r.hi_um, r.distance_um, r.u_um) == (
+                plain.shots, plain.status, plain.lo_um, plain.hi_um, plain.distance_um,
+                plain.u_um)  # fmt: skip
+
+
+def test_each_shot_is_widened_by_the_uniform_jitter():
+    b = jitter.Bisection(F0, SIGMA, jitter_ps=100)
+    b.feed(4)  # 4/f - 100 ps <= T < 5/f + 100 ps
+    r = jitter.Result(b)
+    assert r.lo_um == (4 * 1_000_000 // 50 - 100) * C // 2_000_000_000
+    assert r.hi_um == -(-(5 * 1_000_000 // 50 + 100) * C // 2_000_000_000)
+
+
+def test_gauss_widens_by_four_standard_deviations():
+    b = jitter.Bisection(F0, SIGMA, jitter_ps=100, jitter="gauss")
+    b.feed(4)
+    assert jitter.Result(b).lo_um == (80_000 - 400) * C // 2_000_000_000
+
+
+def test_counts_that_contradict_beyond_the_jitter_are_inconsistent():
+    b = jitter.Bisection(F0, SIGMA, jitter_ps=100)
+    b.feed(4)
+    b.feed(6, 50_000_000)  # 120 ns against < 100.1 ns: 20 ns apart, no jitter of 100 ps does it
+    assert b.status == pulse.INCONSISTENT
+
+
+def test_the_widened_bisection_stops_near_the_jitter_without_a_budget():
+    # sigma 30 mm is finer than a 2 x 300 ps interval: the splits cannot get there. Coarse, soon.
+    r = run(12_345_678, 300)
+    assert r.status == pulse.COARSE
+    assert len(r.shots) <= 10
+    assert r.lo_um <= 12_345_678 <= r.hi_um
+
+
+def test_with_shots_the_rest_are_dithered_at_the_estimate():
+    r = run(12_345_678, 300, shots=120, seed=7)
+    assert len(r.shots) == 120
+    assert r.dithered > 100
+    assert len({f for f, _ in r.shots[-r.dithered :]}) > 3  # the edge moves with the estimate
+    assert r.lo_um <= 12_345_678 <= r.hi_um
+    assert abs(r.distance_um - 12_345_678) <= 3 * r.u_um
+    assert r.u_um < ps_as_um(300) // 5  # finer than the jitter
+
+
+def test_the_dither_reaches_the_truth_on_a_board_set():
+    g = grids.rp2040_pll(divider=2, min_hz=6_000_000, max_hz=100_000_000, sm_dividers=4,
+                         sys_min_hz=48_000_000)  # fmt: skip
+    r = run(21_544_346, 300, shots=200, seed=3, grid=g)
+    assert all(f in g.freqs_hz for f, _ in r.shots)
+    assert abs(r.distance_um - 21_544_346) <= 3 * r.u_um < ps_as_um(300)
+
+
+def test_every_result_has_a_standard_uncertainty():
+    plain = drive(pulse.Bisection(F0, 10_000), sim.Target(12_345_678))
+    assert plain.u_um == plain.width_um * 289 // 1000  # rectangular: width / sqrt(12)
+    assert run(12_345_678, 300).u_um > 0
+
+
+def test_the_jitter_tables_are_distributions():
+    j = 1_000_000
+    for kind in ("uniform", "gauss"):
+        assert jitter.cdf(0, j, kind) == 32768
+        assert jitter.cdf(5 * j, j, kind) == 65536 and jitter.cdf(-5 * j, j, kind) == 0
+        values = [jitter.cdf(x * j // 10, j, kind) for x in range(-40, 41)]
+        assert values == sorted(values)
+        x = j // 3
+        assert abs(jitter.cdf(x, j, kind) + jitter.cdf(-x, j, kind) - 65536) <= 1  # symmetric
+    assert jitter.density(0, j, "gauss") == 26145  # phi(0) = 0.3989
+    assert jitter.density(2 * j, j, "uniform") == 0
+
+
+def test_bad_jitter_inputs_are_errors():
+    raises(ValueError, "jitter", jitter.Bisection, F0, SIGMA, jitter_ps=10, jitter="cauchy")
+    raises(ValueError, "jitter_ps", jitter.Bisection, F0, SIGMA, jitter_ps=-1)
+    raises(ValueError, "jitter_ps", jitter.Bisection, F0, SIGMA, jitter_ps=1.5)
+    raises(ValueError, "shots", jitter.Bisection, F0, SIGMA, jitter_ps=10, shots=0)
+    raises(ValueError, "jitter", sim.Target, 1, jitter_ps=10, jitter="normal")
+    raises(ValueError, "edges", jitter.Spread, 10**7, 10**5, F0, None, "uniform", 2)
+
+
+def sweep(d_um, jitter_ps, kind, seed=1):
+    target = sim.Target(d_um, jitter_ps=jitter_ps, jitter=kind, seed=seed)
+    t_fs = 2 * d_um * 1_000_000_000_000 // C
+    s = jitter.Spread(t_fs + 40_000, 200_000, F0, None, kind, per_edge=32)
+    for _ in range(20_000):
+        if s.done:
+            return s.jitter_ps
+        s.feed(target.count(s.freq_hz))
+    raise AssertionError("the sweep did not end")
+
+
+def test_the_sweep_measures_the_jitter():
+    assert 200 <= sweep(12_345_678, 300, "uniform") <= 400
+    assert 70 <= sweep(12_345_678, 100, "gauss") <= 130
+
+
+def test_the_sweep_finds_no_jitter_where_there_is_none():
+    assert sweep(12_345_678, 0, "uniform") == 0
