@@ -18,7 +18,7 @@ sys.path[:0] = [os.path.join(ROOT, "lib"), os.path.join(ROOT, "tools")]
 
 from sizes import sizes  # noqa: E402
 
-from rangefinder import grids, plan, pulse, ranges, si5351, sim, sweep, vernier  # noqa: E402
+from rangefinder import grids, jitter, plan, pulse, ranges, si5351, sim, sweep, vernier  # noqa: E402
 
 F0, SIGMA = 50_000_000, 10_000
 K_UM = 500 * pulse.SPEED_MM_S  # um per second of round trip
@@ -151,6 +151,61 @@ def shots_table():
             "rows": rows}  # fmt: skip
 
 
+def _median_run(target, n):
+    # Today's device layer with average=n: the median of n counts fed at each frequency.
+    b = pulse.Bisection(50_000_000, 30_000)
+    while not b.done:
+        counts = sorted(target.count(b.freq_hz) for _ in range(n))
+        b.feed(counts[(n - 1) // 2])
+    return b.result, n * len(b.result.shots)
+
+
+def jitter_table(targets=200, shots=200):
+    # 50 MHz, sigma 30 mm, targets 0.5 .. 50 m under stop-time jitter: the plain bisection, the
+    # median of n counts per frequency, and jitter.Bisection told the jitter (widened bounds,
+    # then the dither over `shots`). Coverage of the bounds and of distance +- 2u, the RMS error,
+    # the shots used, and the Cramer-Rao line (1.00 J and 1.25 J over sqrt(shots), as distance).
+    rows = []
+    rng = random.Random(5)
+    ds = [int(10 ** rng.uniform(math.log10(5e5), math.log10(5e7))) for _ in range(targets)]
+    for kind in ("uniform", "gauss"):
+        for j_ps in (0, 50, 100, 300, 1000):
+            for method in ("plain", "median of 5", "median of 15", "jitter.Bisection"):
+                inb = cov = 0
+                sq = used = 0
+                for i, d in enumerate(ds):
+                    t = sim.Target(d, jitter_ps=j_ps, jitter=kind, seed=1000 * j_ps + i + 1)
+                    if method == "plain":
+                        r, n = _median_run(t, 1)
+                    elif method.startswith("median"):
+                        r, n = _median_run(t, int(method.split()[-1]))
+                    else:
+                        b = jitter.Bisection(50_000_000, 30_000, jitter_ps=j_ps, jitter=kind,
+                                             shots=shots if j_ps else None)  # fmt: skip
+                        while not b.done:
+                            b.feed(t.count(b.freq_hz))
+                        r, n = b.result, len(b.result.shots)
+                    inb += r.lo_um <= d <= r.hi_um
+                    cov += abs(r.distance_um - d) <= 2 * r.u_um
+                    sq += (r.distance_um - d) ** 2
+                    used += n
+                k = used / targets
+                cr = (1.0 if kind == "uniform" else 1.2533) * j_ps * K_UM / 1e12 / math.sqrt(k)
+                rows.append(
+                    {
+                        "jitter": kind,
+                        "jitter_ps": j_ps,
+                        "method": method,
+                        "bounds_cover": inb / targets,
+                        "u2_cover": cov / targets,
+                        "rms_um": math.sqrt(sq / targets),
+                        "shots": k,
+                        "cramer_rao_um": cr,
+                    }
+                )
+    return {"targets": targets, "shots": shots, "rows": rows}
+
+
 def float32_vernier(trials=20_000, seed=1):
     # The papers' formulas in float32 (a board's floats) against the integer resolve: both get
     # the same exact phases (1 mdeg) of a target, f up to 2 GHz, D up to 100 m, the step df
@@ -207,7 +262,8 @@ def microbit_heap():
 
 
 def main():
-    out = {"shots": shots_table(), "sets": sets_table(), "float32": float32_vernier()}
+    out = {"shots": shots_table(), "sets": sets_table(), "jitter": jitter_table(),
+           "float32": float32_vernier()}  # fmt: skip
     out["unix"] = micropython_figures([os.path.join(ROOT, ".venv", "bin", "micropython")])
     os.makedirs(os.path.join(ROOT, "build", "vectors"), exist_ok=True)  # run.mjs copies it in
     wasm_runner = os.path.join(ROOT, "wasm", "run.mjs")
@@ -260,6 +316,19 @@ def report(out):
             r["ratio_median"], r["ratio_p90"], r["ratio_max"], r["near_ratio_median"],
             r["near_ratio_p90"], r["excess_steps_p90"], r["excess_steps_max"], r["looked_mean"],
             r["looked_max"]))  # fmt: skip
+    t = out["jitter"]
+    print("\nUnder stop-time jitter, %d targets 0.5 .. 50 m, 50 MHz, sigma = 30 mm: how often the"
+          " bounds and distance +- 2u hold the truth, the RMS error, the shots used, and the"
+          " Cramer-Rao line for that many shots (J / sqrt(K) uniform, 1.25 J / sqrt(K) gauss);"
+          " jitter.Bisection is told the jitter and dithers up to %d shots:"
+          % (t["targets"], t["shots"]))  # fmt: skip
+    print("| jitter | method | bounds hold | +-2u holds | RMS error | shots | Cramer-Rao |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    for r in t["rows"]:
+        print("| %s %d ps | %s | %.1f %% | %.1f %% | %.2f mm | %.0f | %s |" % (
+            r["jitter"], r["jitter_ps"], r["method"], 100 * r["bounds_cover"],
+            100 * r["u2_cover"], r["rms_um"] / 1000, r["shots"],
+            "%.2f mm" % (r["cramer_rao_um"] / 1000) if r["jitter_ps"] else "-"))  # fmt: skip
     f = out["float32"]
     print("\nVernier N over %d random set-ups (f <= 2 GHz, D <= 100 m, df 1 kHz .. 30 MHz, exact "
           "1-mdeg phases): a float32 transcription got N wrong %d times, %d of them where the "

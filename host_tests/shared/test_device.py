@@ -40,24 +40,26 @@ def test_measure_uses_the_frequency_the_clock_really_made():
     assert r.lo_um <= 7_500_000 <= r.hi_um
 
 
-def outside(average, seeds=range(1, 21)):
+def outside(seeds=range(1, 21), **kw):
     # How many of 20 jittery targets (100 ps of stop-time jitter, 1.5 cm) end with the truth
-    # outside the bounds at sigma = 3 cm: the bounds assume noiseless counts.
+    # outside the bounds at sigma = 3 cm.
     n = 0
     for s in seeds:
-        r = rf_for(sim.Target(7_500_000, jitter_ps=100, seed=s)).measure(
-            F0, 30_000, average=average
-        )
+        r = rf_for(sim.Target(7_500_000, jitter_ps=100, seed=s)).measure(F0, 30_000, **kw)
         n += not r.lo_um <= 7_500_000 <= r.hi_um
     return n
 
 
-def test_averaging_takes_the_median_count_of_jittery_shots():
-    assert outside(1) >= 3  # single shots: wrong bounds, now and then
-    assert outside(15) == 0  # the median of 15 counts is the noiseless count here
+def test_averaging_feeds_the_median_count_of_n_shots():
     target = sim.Target(7_500_000, jitter_ps=100, seed=4)
     r = rf_for(target).measure(F0, 30_000, average=15)
     assert target.shots == 15 * len(r.shots)
+
+
+def test_with_the_jitter_stated_the_bounds_hold_where_plain_ones_miss():
+    assert outside() >= 3  # the papers' bounds assume noiseless counts
+    assert outside(jitter_ps=100) == 0
+    assert outside(jitter_ps=100, shots=100) == 0
 
 
 def test_no_echo_is_a_status_not_a_distance():
