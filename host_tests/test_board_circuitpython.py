@@ -39,21 +39,27 @@ def test_the_clock_is_read_back_from_the_state_machine(rf):
     assert microcontroller.cpu.frequency % (2 * got) == 0  # a whole divider
 
 
-def test_the_pio_set_is_every_cpu_clock_behind_every_whole_divider():
-    # f = F / (2k), k in 2..8, F any CPU clock of 48..133 MHz that the RP2040 accepts.
-    world.reset()
-    grid = rf_cp_pico.make(calibration_file=None).pulse_port.grid
+def every_cpu_clock_over(divisors):
+    # Whole-Hz F / k >= 1 MHz for every k of divisors and every CPU clock F of 48..133 MHz the
+    # fake accepts, as the RP2040 does.
     expected = set()
     for khz in range(48_000, 133_001):
         try:
             microcontroller.cpu.frequency = khz * 1000
         except ValueError:
             continue
-        for k in range(2, 9):
-            f, rem = divmod(microcontroller.cpu.frequency, 2 * k)
+        for k in divisors:
+            f, rem = divmod(microcontroller.cpu.frequency, k)
             if not rem and f >= 1_000_000:
                 expected.add(f)
-    assert set(grid.freqs_hz) == expected
+    return expected
+
+
+def test_the_pio_set_is_every_cpu_clock_behind_every_whole_divider():
+    # f = F / (2k), k in 2..8: the square wave takes 2 state machine cycles.
+    world.reset()
+    grid = rf_cp_pico.make(calibration_file=None).pulse_port.grid
+    assert set(grid.freqs_hz) == every_cpu_clock_over([2 * k for k in range(2, 9)])
 
 
 def test_board_measures_to_the_best_the_set_allows(rf):
@@ -125,14 +131,4 @@ def test_the_pwm_set_is_every_cpu_clock_over_every_whole_top():
     # pwmio at divider 1: f = F / (TOP + 1), TOP + 1 = k in 3..8 (below F / 2 for the B pin).
     world.reset()
     grid = rf_cp_pico.make(calibration_file=None, clock="pwm").pulse_port.grid
-    expected = set()
-    for khz in range(48_000, 133_001):
-        try:
-            microcontroller.cpu.frequency = khz * 1000
-        except ValueError:
-            continue
-        for k in range(3, 9):
-            f, rem = divmod(microcontroller.cpu.frequency, k)
-            if not rem and f >= 1_000_000:
-                expected.add(f)
-    assert set(grid.freqs_hz) == expected
+    assert set(grid.freqs_hz) == every_cpu_clock_over(range(3, 9))

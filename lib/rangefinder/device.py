@@ -18,6 +18,7 @@
 import time
 
 from . import phasecal, pulse, vernier
+from .intmath import isqrt
 from .run import stepper
 
 NO_ECHO = -1  # what poll() returns when no stop edge came: never a count
@@ -241,7 +242,7 @@ class Rangefinder:
         _check_average(average)
         if u_phase_mdeg is None:
             u = getattr(self.phase_port, "u_phase_mdeg", 0)
-            u_phase_mdeg = -(-u * 1000 // _isqrt(average * 1_000_000))
+            u_phase_mdeg = -(-u * 1000 // isqrt(average * 1_000_000))
         pts = self.read_phases((f_hz, f_hz + df_hz), average, raise_timeout)
         if isinstance(pts, Failed):
             return pts
@@ -344,15 +345,6 @@ class Rangefinder:
 def _pulse_key(method, f0_hz):
     # A pulse offset belongs to a method and a starting frequency.
     return "pulse:%s:%d" % (method, f0_hz)
-
-
-def _isqrt(n):
-    # The integer square root, by Newton's method: a bounded loop.
-    x = n
-    y = (x + 1) // 2
-    while y < x:
-        x, y = y, (y + n // y) // 2
-    return x
 
 
 def _check_average(average):

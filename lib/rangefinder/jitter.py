@@ -18,6 +18,7 @@
 # Integer math: times in femtoseconds (_fs); F and its density from a table in steps of J/8.
 
 from . import pulse
+from .intmath import isqrt
 from .pulse import COARSE, INCONSISTENT, OK, SPEED_MM_S, positive
 
 UNIFORM = "uniform"
@@ -57,15 +58,6 @@ def density(x_fs, j_fs, kind):
     if kind == UNIFORM:
         return _ONE // 2 if -j_fs < x_fs < j_fs else 0
     return _table(_PDF, x_fs, j_fs, 0)
-
-
-def isqrt(n):
-    # The integer square root, by Newton's method: a bounded loop.
-    x = n
-    y = (x + 1) // 2
-    while y < x:
-        x, y = y, (y + n // y) // 2
-    return x
 
 
 def edge_near(t_fs, f0_hz, grid, reach_fs):

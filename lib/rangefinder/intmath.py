@@ -1,0 +1,12 @@
+# Integer helpers shared by the measuring path.
+
+
+def isqrt(n):
+    # The integer square root (floor), by Newton's method: a bounded loop.
+    if not isinstance(n, int) or n < 0:
+        raise ValueError("n must be an int >= 0, got %r" % (n,))
+    x = n
+    y = (x + 1) // 2
+    while y < x:
+        x, y = y, (y + n // y) // 2
+    return x
