@@ -150,7 +150,7 @@ def test_calibration_takes_off_the_electronics_delay():
     rf.calibrate(250_000, F0, SIGMA, freqs_hz=(F, F + DF), average=1)
     target.distance_um = 3_217_500
     r = rf.measure(F0, SIGMA)
-    assert r.lo_um - SIGMA <= 3_217_500 <= r.hi_um + SIGMA
+    assert r.lo_um <= 3_217_500 <= r.hi_um
     p = rf.measure_phase(F, DF)
     assert abs(p.distance_um - 3_217_500) <= 2
 
@@ -162,7 +162,7 @@ def test_calibration_is_saved_and_loaded():
     saved = rf.calibrate(250_000, F0, SIGMA, freqs_hz=(F,), average=1)
     again = rf_for(target, calibration_file=path)
     assert again.offsets == saved
-    assert ("pulse:bisection:%d" % F0) in saved and ("phase:%d" % F) in saved
+    assert "pulse" in saved and ("phase:%d" % F) in saved
 
 
 def test_a_corrupt_calibration_file_is_ignored():
@@ -175,17 +175,48 @@ def test_a_corrupt_calibration_file_is_ignored():
 def test_calibration_that_fails_raises_and_keeps_the_old_offsets():
     port = sim.PulsePort(sim.Target(30_000_000), max_count=2)  # 10 counts: every shot overflows
     rf = device.Rangefinder(port)
-    rf.offsets = {"pulse:bisection:%d" % F0: 1234}
+    rf.offsets = {"pulse": [1000, 1234, 1100, 70]}
     raises(ValueError, "status overflow", rf.calibrate, 30_000_000, F0, SIGMA, average=1)
-    assert rf.offsets == {"pulse:bisection:%d" % F0: 1234}
+    assert rf.offsets == {"pulse": [1000, 1234, 1100, 70]}
 
 
-def test_an_uncalibrated_frequency_is_an_error_once_others_are_calibrated():
+def test_an_uncalibrated_phase_frequency_is_an_error_once_others_are_calibrated():
     target = sim.Target(250_000, delay_ps=2000)
     rf = rf_for(target)
     rf.calibrate(250_000, F0, SIGMA, freqs_hz=(F,), average=1)
     raises(ValueError, "no phase calibration", rf.measure_phase, F, DF)
-    raises(ValueError, "no calibration", rf.measure, 40_000_000, SIGMA)
+
+
+def test_one_delay_serves_every_f0_and_method():
+    # A cable delay is one physical number: calibrated once, taken off everywhere.
+    target = sim.Target(1_000_000, delay_ps=2000)
+    rf = rf_for(target)
+    rf.calibrate(1_000_000, F0, average=1)
+    target.distance_um = 7_654_321
+    for r in (rf.measure(40_000_000, SIGMA), rf.measure(F0, method="finc", gap_hz=1_000_000),
+              rf.measure(F0, method="single")):  # fmt: skip
+        assert r.lo_um <= 7_654_321 <= r.hi_um, r
+
+
+def test_after_calibration_every_noiseless_bound_holds_the_truth():
+    # The delay is known only to the calibration's own bounds: later bounds widen by them.
+    target = sim.Target(2_000_000, delay_ps=3100)
+    rf = rf_for(target)
+    rf.calibrate(2_000_000, F0, average=1)
+    lo, hi, mid, u = rf.offsets["pulse"]
+    assert lo <= 3100 * pulse.SPEED_MM_S // 2_000_000_000 <= hi and lo <= mid <= hi
+    missed = 0
+    for d in range(1_000_000, 40_000_001, 390_000):
+        target.distance_um = d
+        r = rf.measure(F0, SIGMA)
+        missed += not r.lo_um <= d <= r.hi_um
+    assert missed == 0
+
+
+def test_calibrating_nearer_than_the_board_resolves_is_an_error():
+    port = sim.PulsePort(sim.Target(1_000_000), grid=grids.Table([40_000_000, 50_000_000]))
+    raises(ValueError, "known_um must be >= 2997116", device.Rangefinder(port).calibrate,
+           1_000_000, F0)  # fmt: skip
 
 
 def test_calibrated_distances_never_go_below_zero():

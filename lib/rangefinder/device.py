@@ -17,7 +17,7 @@
 
 import time
 
-from . import phasecal, pulse, vernier
+from . import grids, phasecal, pulse, vernier
 from .intmath import isqrt
 from .run import stepper
 
@@ -90,7 +90,9 @@ class Rangefinder:
         self.ticks_ms = ticks_ms or _ticks_ms
         self.ticks_diff = ticks_diff or _ticks_diff
         self.sleep_ms = sleep_ms or _sleep_ms
-        self.offsets = {}  # "pulse:<method>:<f0>" -> um, "phase:<freq_hz>" -> mdeg
+        # "pulse" -> [lo_um, hi_um, mid_um, u_um]: the board's delay as a distance, an interval
+        # that holds it; "phase:<freq_hz>" -> mdeg; "jitter" -> [jitter_ps, law].
+        self.offsets = {}
         self.jitter_ps = 0  # the stop-time jitter the bisection assumes (calibrate measures it)
         self.jitter = "uniform"
         self._pending = None
@@ -172,16 +174,16 @@ class Rangefinder:
                 return
             s.feed(n, actual_hz)
         r = s.result
-        off = self.offsets.get(_pulse_key(method, f0_hz))
-        if off is None and any(k.startswith("pulse:") for k in self.offsets):
-            raise ValueError(
-                "no calibration for %s at f0_hz=%d: calibrate there" % (method, f0_hz)
-            )
+        off = self.offsets.get("pulse")
         if off:
-            # Distances are never below 0: the bounds clamp there, the middle stays inside them.
-            r.lo_um = max(0, r.lo_um - off)
-            r.hi_um = max(0, r.hi_um - off)
-            r.distance_um = min(max(r.distance_um - off, r.lo_um), r.hi_um)
+            # The delay lies in [lo, hi]: so the distance lies in [r.lo - hi, r.hi - lo], never
+            # below 0, and the uncertainties add (GUM, uncorrelated).
+            lo, hi, mid, u = off
+            r.lo_um = max(0, r.lo_um - hi)
+            r.hi_um = max(0, r.hi_um - lo)
+            r.width_um = r.hi_um - r.lo_um
+            r.distance_um = min(max(r.distance_um - mid, r.lo_um), r.hi_um)
+            r.u_um = isqrt(r.u_um * r.u_um + u * u) + 1
         self._result = r
 
     def measure(self, f0_hz, sigma_um=None, method="bisection", gap_hz=None, average=1,
@@ -249,25 +251,28 @@ class Rangefinder:
         (f1, p1), (f2, p2) = pts
         return vernier.resolve(p1, p2, f1, f2 - f1, self.speed_mm_s, window, u_phase_mdeg)
 
-    def calibrate(self, known_um, f0_hz=None, sigma_um=None, method="bisection", freqs_hz=(),
+    def calibrate(self, known_um, f0_hz=None, sigma_um=1_000, method="bisection", freqs_hz=(),
                   average=8, jitter="uniform", shots=200):  # fmt: skip
-        # With the target at known_um: the pulse offset of `method` and the phase offset of every
-        # frequency in freqs_hz. For the bisection also the stop-time jitter, of law `jitter`
-        # ("uniform" or "gauss"; None: not measured), from the counts' spread across the stop
-        # time (jitter.Spread); with jitter found, the offset comes from a measurement dithered
-        # over `shots`. Saved to calibration_file if there is one.
+        # With the target at known_um: the board's delay (one for the port, at any f0 and any
+        # method: an interval from the calibration's own bounds, so later bounds stay true) and
+        # the phase offset of every frequency in freqs_hz. For the bisection also the stop-time
+        # jitter, of law `jitter` ("uniform" or "gauss"; None: not measured), from the counts'
+        # spread across the stop time (jitter.Spread); with jitter found, the delay comes from a
+        # measurement dithered over `shots`. sigma_um: fine, so the interval is narrow; the
+        # board's set may stop it wider (status coarse), which is fine. Saved to
+        # calibration_file if there is one.
         if known_um < 0:
             raise ValueError("known_um must be >= 0, got %r" % (known_um,))
         if f0_hz is None and not freqs_hz:
             raise ValueError("calibrate needs f0_hz (pulse) or freqs_hz (phase), or both")
         if f0_hz is not None:
-            key = _pulse_key(method, f0_hz)
+            self._check_range(known_um)
             kept = self.offsets
-            self.offsets = {k: v for k, v in kept.items() if not k.startswith("pulse:")}
+            self.offsets = {k: v for k, v in kept.items() if k != "pulse"}
             try:
                 r = self.measure(f0_hz, sigma_um, method, average=average, raise_timeout=True,
                                  jitter_ps=0)  # fmt: skip
-                if r.status != pulse.OK:
+                if r.status not in (pulse.OK, pulse.COARSE):
                     raise ValueError("calibration at %d um failed: status %s"
                                      % (known_um, r.status))  # fmt: skip
                 found = None
@@ -278,7 +283,8 @@ class Rangefinder:
                                          shots=shots, raise_timeout=True)  # fmt: skip
             finally:
                 self.offsets = kept
-            self.offsets[key] = r.distance_um - known_um
+            self.offsets["pulse"] = [r.lo_um - known_um, r.hi_um - known_um,
+                                     r.distance_um - known_um, r.u_um]  # fmt: skip
             if found is not None:
                 self.jitter_ps, self.jitter = found
                 self.offsets["jitter"] = list(found)
@@ -294,6 +300,19 @@ class Rangefinder:
         if self.calibration_file:
             self.save()
         return dict(self.offsets)
+
+    def min_range_um(self):
+        # Nearer than c / (2 f_max) the target counts 0 at every clock the port makes: no count
+        # can split [0, c / (2 f_max)). None where the port has no top (every whole Hz).
+        grid = self.pulse_port.grid if self.pulse_port else None
+        top = grids.top_hz(grid)
+        return None if top is None else -(-500 * self.speed_mm_s // top)
+
+    def _check_range(self, known_um):
+        near = self.min_range_um()
+        if near is not None and known_um < near:
+            raise ValueError("known_um must be >= %d um (c / (2 f_max): nearer, every count is 0)"
+                             ", got %r" % (near, known_um))  # fmt: skip
 
     def _spread(self, r, f0_hz, kind):
         # The jitter, by jitter.Spread across the stop time of result r (blocking).
@@ -340,11 +359,6 @@ class Rangefinder:
         saved = self.offsets.get("jitter")
         if isinstance(saved, list) and len(saved) == 2:
             self.jitter_ps, self.jitter = saved
-
-
-def _pulse_key(method, f0_hz):
-    # A pulse offset belongs to a method and a starting frequency.
-    return "pulse:%s:%d" % (method, f0_hz)
 
 
 def _check_average(average):

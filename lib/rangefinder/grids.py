@@ -32,6 +32,15 @@ def nearest_edge(iv, min_hz, max_hz, neighbours):
     return (None if best is None else best[0]), max(0, j_hi + 1 - max(1, j_lo))
 
 
+def top_hz(grid):
+    # The highest frequency a grid makes, or None: every whole Hz, or a grid that does not say.
+    if grid is None:
+        return None
+    if hasattr(grid, "freqs_hz"):
+        return grid.freqs_hz[-1]
+    return getattr(grid, "top_hz", getattr(grid, "max_hz", None))
+
+
 class Continuous:
     # Every integer Hz in [min_hz, max_hz] (max_hz=None: no upper limit, and only the paper's
     # aim is looked at).
