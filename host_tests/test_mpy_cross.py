@@ -31,8 +31,9 @@ def test_every_module_compiles(tmp_path):
 # The micro:bit compiles what it imports, needing about 2.8 times the stripped source while it
 # does: the design aims at ~2.5 KB per core module. The budgets are the sizes the modules had when
 # written (pulse.py 2885 B, over the aim; vernier.py 1958 B, small enough to compile in what
-# pulse.py leaves); host_tests/test_microbit.py measures the heap on the emulated board.
-CORE_BUDGETS = {"pulse.py": 2900, "vernier.py": 2050}
+# pulse.py leaves); host_tests/test_microbit.py measures the heap on the emulated board. At
+# 2904 B pulse.py no longer ran the board's bisections (a MemoryError): it is 2875 B now.
+CORE_BUDGETS = {"pulse.py": 2885, "vernier.py": 2050}
 
 
 def test_core_modules_fit_the_micro_bit_budget():

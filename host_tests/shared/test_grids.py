@@ -59,7 +59,7 @@ def test_bisection_on_a_too_coarse_grid_reports_how_close_it_got():
     g = grids.Table([50_000_000, 60_000_000])
     r = drive(pulse.Bisection(50_000_000, 10_000, grid=g), sim.Target(12_345_678))
     assert r.status == pulse.COARSE
-    assert r.width_um > r.sigma_um
+    assert r.width_um > 10_000  # sigma
     assert r.lo_um <= 12_345_678 <= r.hi_um
 
 

@@ -50,8 +50,7 @@ class Result:
         a, b, c, d = s.iv
         self.method = s.method
         self.status = s.status
-        self.sigma_um = s.sigma_um
-        self.shots = list(s.shots)  # (freq_hz, count), the first included: a copy
+        self.shots = s.shots[:]  # (freq_hz, count), the first included: a copy
         self.steps = len(s.shots) - 1  # after the first, as the paper counts them
         self.lo_um = a * k // b
         self.hi_um = -(-c * k // d)
