@@ -1,6 +1,6 @@
 # Runs on MicroPython (unix, WebAssembly): heap bytes of one bisection step and one resolve, and
 # the time of a whole bisection and a resolve beside a plain float transcription of the papers'
-# formulas; heap and time of one step on a board's whole set (the Pico PIO board's 896 clocks)
+# formulas; heap and time of one step on a board's whole set (the Pico PIO board's, on an RP2040)
 # beside one step that looks at near() alone, all in one run. Prints one line of key=value pairs.
 
 import gc
@@ -35,13 +35,8 @@ def one_step():
 
 
 PIO_SET = grids.rp2040_pll(
-    divider=2,
-    min_hz=6_000_000,
-    max_hz=100_000_000,
-    sm_dividers=4,
-    sys_min_hz=48_000_000,
-    sys_max_hz=200_000_000,
-)  # boards/rf_pico_pio.py
+    divider=2, min_hz=24_000_000, sys_min_hz=48_000_000, sys_max_hz=133_000_000
+)  # fmt: skip  (boards/rf_pico_pio.py, RP2040)
 D_SET_UM = 21_544_346
 
 

@@ -9,19 +9,29 @@
 #
 # One PIO program raises TRIGGER and counts in the same state machine, so the count starts on
 # the clock edge that fires the pulse, as the paper's model assumes (Khan & Buttazzo, eq. 3).
-# It takes 2 state machine clocks per count, so the counting clock is f_sys / (2k), with f_sys
-# a whole-kHz PLL setting of machine.freq() (48..200 MHz: USB and flash keep working) and k the
-# state machine's whole clock divider, 1..4 (a fractional divider dithers). That set holds 896
-# clocks of 6..100 MHz (rangefinder.grids.rp2040_pll); the bisection searches all of it at every
-# step. Every shot ends: after `timeout_counts` counts without a stop edge the program pushes
+# It takes 2 system clocks per count, so the counting clock is f_sys / 2, with f_sys a whole-kHz
+# PLL setting of machine.freq() from 48 MHz (USB) up to the chip's rating: 133 MHz (RP2040) or
+# 150 MHz (RP2350); make(overclock=True) allows 200 MHz. The bisection searches that whole set
+# (rangefinder.grids.rp2040_pll) at every step, and the board puts the system clock back after
+# every measurement, also after an error. While it measures, everything clocked from the system
+# clock shifts with it: PWM, PIO, timers; UART, SPI and I2C too where clk_peri follows clk_sys.
+# Every shot ends: after `timeout_counts` counts without a stop edge the program pushes
 # 0xFFFFFFFF, which is reported as no echo.
+#
+# Delays, and who takes them off:
+# - the stop input's 2-flip-flop synchroniser (RP2040/RP2350 datasheets, PIO INPUT_SYNC_BYPASS):
+#   the edge is seen 2 system clocks late, exactly one count at every clock of the set (the
+#   state machine runs undivided for that reason: behind a divider k it would be 1/k count).
+#   poll() takes the count off.
+# - the trigger's output path, the emitter's and receiver's electronics, the cables: delays in
+#   time, the same at every clock. rf.calibrate(...) at a known distance takes them off.
 #
 # >>> import rf_pico_pio
 # >>> rf = rf_pico_pio.make()
+# >>> rf.calibrate(3_000_000, 62_500_000)     # the target at a known 3 m, once: saved
 # >>> rf.measure(62_500_000, 10_000)
-#
-# The PIO inputs pass through a 2-flip-flop synchroniser: a fixed delay that rf.calibrate(...)
-# at a known distance takes off, with the cable and driver delays.
+
+import sys
 
 import machine
 import rp2
@@ -53,19 +63,34 @@ def tof_count():
     set(pins, 0)
 
 
-def pio_grid(min_hz=6_000_000, max_hz=100_000_000, sm_dividers=4):
-    # Counting clocks f_sys / (2k); setting(f) gives (f_sys, 2k).
-    return grids.rp2040_pll(divider=2, min_hz=min_hz, max_hz=max_hz, sm_dividers=sm_dividers,
-                            sys_min_hz=48_000_000, sys_max_hz=200_000_000)  # fmt: skip
+SYNC_COUNTS = 1  # the synchroniser's 2 system clocks, in counts of 2 clocks
+RATED_HZ = {"RP2040": 133_000_000, "RP2350": 150_000_000}
+
+
+def chip():
+    # "RP2040" or "RP2350", from the firmware's machine name; anything else is refused.
+    name = getattr(sys.implementation, "_machine", "")
+    for c in RATED_HZ:
+        if c in name:
+            return c
+    raise ValueError("unknown chip %r: this board file knows the RP2040 and the RP2350" % name)
+
+
+def pio_grid(max_sys_hz, min_hz=24_000_000):
+    # Counting clocks f_sys / 2 for f_sys in 48 MHz .. max_sys_hz; setting(f) gives (f_sys, 2).
+    return grids.rp2040_pll(divider=2, min_hz=min_hz, sys_min_hz=48_000_000,
+                            sys_max_hz=max_sys_hz)  # fmt: skip
 
 
 class PioCounterPort:
-    def __init__(self, trigger, stop, sm_id=0, timeout_counts=1_000_000, grid=None):
+    def __init__(self, trigger, stop, sm_id=0, timeout_counts=1_000_000, grid=None,
+                 overclock=False):  # fmt: skip
         self.timeout_counts = timeout_counts
         self.max_count = timeout_counts + 1
-        self.grid = grid or pio_grid()  # a grids.Divided: it says how to make each clock
+        top = 200_000_000 if overclock else RATED_HZ[chip()]
+        self.grid = grid or pio_grid(top)  # a grids.Divided: it says how to make each clock
         self.trigger, self.stop = trigger, stop
-        self.sm_divider = 1
+        self.home_hz = machine.freq()  # put back after each measurement (idle)
         self.sm = rp2.StateMachine(sm_id, tof_count, set_base=trigger, jmp_pin=stop)
 
     def set_clock(self, freq_hz):
@@ -73,19 +98,21 @@ class PioCounterPort:
         if not near:
             raise ValueError("no PLL setting near %d Hz" % freq_hz)
         sys_hz, cycles = self.grid.setting(min(near, key=lambda f: abs(f - freq_hz)))
-        machine.freq(sys_hz)
-        self.sm_divider = cycles // 2
-        # What the PLL and the divider really make, never what was asked.
+        if machine.freq() != sys_hz:
+            machine.freq(sys_hz)
+        # What the PLL really makes, never what was asked.
         return machine.freq() // cycles
+
+    def idle(self):
+        # The measurement is over: the system clock as it was.
+        if machine.freq() != self.home_hz:
+            machine.freq(self.home_hz)
 
     def fire(self):
         # A fresh state machine each shot: one the device layer gave up on (its timeout_ms
-        # shorter than the program's own) leaves no count behind to be read as a later one. Its
-        # clock divider is computed from the system clock now (a whole divider: exact).
+        # shorter than the program's own) leaves no count behind to be read as a later one.
         self.sm.active(0)
-        k = self.sm_divider
-        self.sm.init(tof_count, freq=-1 if k == 1 else machine.freq() // k,
-                     set_base=self.trigger, jmp_pin=self.stop)  # fmt: skip
+        self.sm.init(tof_count, set_base=self.trigger, jmp_pin=self.stop)
         self.sm.active(1)
         self.sm.put(self.timeout_counts)
 
@@ -93,10 +120,13 @@ class PioCounterPort:
         if not self.sm.rx_fifo():
             return None
         x = self.sm.get()
-        return device.NO_ECHO if x == _NO_STOP else self.timeout_counts - x
+        if x == _NO_STOP:
+            return device.NO_ECHO
+        return max(0, self.timeout_counts - x - SYNC_COUNTS)
 
 
-def make(trigger_pin=2, stop_pin=3, calibration_file="rf_cal.json"):
+def make(trigger_pin=2, stop_pin=3, calibration_file="rf_cal.json", sm_id=0, overclock=False):
     trigger = Pin(trigger_pin, Pin.OUT, value=0)
     stop = Pin(stop_pin, Pin.IN, Pin.PULL_DOWN)
-    return device.Rangefinder(PioCounterPort(trigger, stop), calibration_file=calibration_file)
+    port = PioCounterPort(trigger, stop, sm_id=sm_id, overclock=overclock)
+    return device.Rangefinder(port, calibration_file=calibration_file)

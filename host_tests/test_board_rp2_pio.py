@@ -1,8 +1,10 @@
 """The rp2 PIO board file under CPython, against the fake machine and rp2 (whose StateMachine
 runs the assembled program in the PIO emulator), and the program itself in the emulator."""
 
+import math
 import os
 import sys
+from fractions import Fraction
 
 import pioemu
 import pytest
@@ -114,29 +116,91 @@ def test_a_clock_the_pll_cannot_make_is_an_error_through_the_board():
         port.set_clock(65_750_000)
 
 
-def test_the_board_set_is_every_pll_clock_behind_every_whole_divider():
-    # f = f_sys / (2k): f_sys a whole-kHz PLL setting of 48..200 MHz, k the state machine's whole
-    # clock divider 1..4 (research/board-peripherals.md 1.1, 1.3).
-    grid = rf_pico_pio.pio_grid()
-    expected = set()
-    for khz in range(48_000, 200_001):
-        if machine._sys_clock_khz_ok(khz):
-            for k in (1, 2, 3, 4):
-                f, rem = divmod(khz * 1000, 2 * k)
-                if not rem and 6_000_000 <= f <= 100_000_000:
-                    expected.add(f)
-    assert set(grid.freqs_hz) == expected
+def test_the_board_set_is_every_pll_clock_up_to_the_chip_s_rating():
+    # f = f_sys / 2, f_sys a whole-kHz PLL setting from 48 MHz to 133 MHz (RP2040), 150 MHz
+    # (RP2350) or, asked for, 200 MHz (research/board-peripherals.md 1.1).
+    for chip, top, overclock in (("RP2040", 133, False), ("RP2350", 150, False),
+                                 ("RP2040", 200, True)):  # fmt: skip
+        world.reset(chip=chip)
+        grid = rf_pico_pio.make(calibration_file=None, overclock=overclock).pulse_port.grid
+        expected = {khz * 500 for khz in range(48_000, top * 1000 + 1)
+                    if machine._sys_clock_khz_ok(khz)}  # fmt: skip
+        assert set(grid.freqs_hz) == expected, chip
 
 
-def test_a_clock_behind_a_divider_counts_at_the_divided_clock():
-    # A counting clock below 24 MHz needs k > 1 at any f_sys >= 48 MHz.
+def test_an_unknown_chip_is_refused():
+    world.reset(chip="ESP32")
+    with pytest.raises(ValueError, match="unknown chip"):
+        rf_pico_pio.make(calibration_file=None)
+
+
+def true_count(d_um, f_hz):
+    # floor((T + the board's delays in time) f), exactly.
+    t = Fraction(2 * d_um, 1000 * pulse.SPEED_MM_S) + Fraction(
+        sum(world.delays_ps.values()), 10**12
+    )
+    return math.floor(t * f_hz)
+
+
+def test_counts_are_unbiased_at_every_clock_of_the_set():
+    # The synchroniser's one count comes off in poll(); what is left is a delay in time, the same
+    # at every clock: the calibration's.
+    world.reset(3_000_000)
+    world.real_effects()
+    rf = rf_pico_pio.make(calibration_file=None)
+    for f in rf.pulse_port.grid.freqs_hz:
+        assert rf.start(f) == f
+        while not rf.ready():
+            pass
+        assert rf.result() == (true_count(3_000_000, f), f), f
+
+
+def test_the_synchroniser_is_in_the_fake():
+    # Without the board's correction the count is one too many: the fake models the hardware.
+    world.reset(3_000_000)
     port = rf_pico_pio.make(calibration_file=None).pulse_port
-    f = min(port.grid.freqs_hz)
-    got = port.set_clock(f)
-    assert got == f and port.sm_divider > 1
-    assert machine.freq() == 2 * port.sm_divider * f
+    port.set_clock(62_500_000)
+    port.fire()
+    raw = port.timeout_counts - port.sm.get()
+    assert raw == pulse.count(3_000_000, 62_500_000) + 1
+
+
+def test_the_system_clock_is_put_back_after_each_measurement():
+    port = rf_pico_pio.PioCounterPort(machine.Pin(TRIG), machine.Pin(STOP), timeout_counts=500)
     rf = device.Rangefinder(port)
-    rf.start(f)
+    rf.measure(62_500_000, 10_000)
+    assert machine.freq() == 125_000_000
+    world.echo = False
+    rf.timeout_ms = 20
+    assert rf.measure(62_500_000, 10_000).status == device.STATUS_NO_ECHO
+    assert machine.freq() == 125_000_000
+    world.echo = True
+    rf.start(66_500_000)  # one shot on its own is a measurement too
+    assert machine.freq() == 133_000_000
     while not rf.ready():
         pass
-    assert rf.result() == (pulse.count(7_500_000, f), f)
+    rf.result()
+    assert machine.freq() == 125_000_000
+
+
+def test_after_calibration_the_bounds_hold_with_every_real_effect_on():
+    world.reset(3_000_000)
+    world.real_effects()
+    rf = rf_pico_pio.make(calibration_file=None)
+    rf.calibrate(3_000_000, 62_500_000)
+    for d in (2_500_000, 5_000_000, 12_000_000, 30_000_000):
+        world.target.distance_um = d
+        r = rf.measure(62_500_000, 10_000)
+        assert r.lo_um <= d <= r.hi_um, (d, r)
+
+
+def test_the_system_clock_is_put_back_after_an_error_too():
+    rf = rf_pico_pio.make(calibration_file=None)
+
+    def broken():
+        raise RuntimeError("a wire came loose")
+
+    rf.pulse_port.poll = broken
+    with pytest.raises(RuntimeError):
+        rf.measure(66_500_000, 10_000)
+    assert machine.freq() == 125_000_000

@@ -43,7 +43,7 @@ def board_sets():
     return {
         "rp2040 pll /2": grids.rp2040_pll(divider=2),
         "rp2040 pll /1": grids.rp2040_pll(divider=1, min_hz=18_000_000, max_hz=133_000_000),
-        "rf_pico_pio": rf_pico_pio.pio_grid(),
+        "rf_pico_pio": rf_pico_pio.pio_grid(rf_pico_pio.RATED_HZ["RP2040"]),
         "rf_pyboard": rf_pyboard.timer_grid(),
         "rf_cp_pico pio": rf_cp_pico.clock_grid(cpus, 2, cycles=2),
         "rf_cp_pico pwm": rf_cp_pico.clock_grid(cpus, 3),
@@ -350,7 +350,7 @@ def report(out):
               m["heap_bisection_bytes"], m["bisection_us"], m["float_bisection_us"],
               m["bisection_us"] / m["float_bisection_us"], m["resolve_us"], m["float_resolve_us"],
               m["resolve_us"] / m["float_resolve_us"]))  # fmt: skip
-        print("  one step on the Pico PIO board's whole set (896 clocks): heap %d B, %.1f us"
+        print("  one step on the Pico PIO board's whole set (RP2040): heap %d B, %.1f us"
               " (near() alone: %.1f us)" % (m["heap_set_step_bytes"], m["set_step_us"],
                                             m["near_step_us"]))  # fmt: skip
     if out.get("microbit"):

@@ -198,7 +198,9 @@ class StateMachine:
         trig = 1 << self.set_base.id
         stop = 1 << self.jmp_pin.id
         f_sm = Fraction(256 * machine.freq(), self._d256)  # exact: D may not divide
-        threshold = world.count_at(f_sm)  # floor(T * f_sm): whole SM cycles in T
+        # Whole SM cycles before the stop edge is seen: floor(T f_sm), plus the synchroniser's
+        # system clocks in SM cycles.
+        threshold = world.count_at(f_sm, Fraction(world.sync_clocks * self._d256, 256))
         fired = []
 
         def pins(state: pioemu.State) -> int:

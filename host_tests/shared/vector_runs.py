@@ -11,7 +11,10 @@ def _make(name):
         return grids.rp2040_pll()
     if name == "pio":  # the PIO counting loop takes 2 system clocks per count
         return grids.rp2040_pll(divider=2)
-    if name == "pio-board":  # boards/rf_pico_pio.py: behind the state machine's dividers too
+    if name == "pio-board":  # boards/rf_pico_pio.py on an RP2040: 48 .. 133 MHz
+        return grids.rp2040_pll(divider=2, min_hz=24_000_000, sys_min_hz=48_000_000,
+                                sys_max_hz=133_000_000)  # fmt: skip
+    if name == "pio-dividers":  # the PLL behind state machine dividers 1..4
         return grids.rp2040_pll(divider=2, min_hz=6_000_000, max_hz=100_000_000, sm_dividers=4,
                                 sys_min_hz=48_000_000, sys_max_hz=200_000_000)  # fmt: skip
     if name == "sparse":  # a few clocks behind whole dividers of two sources

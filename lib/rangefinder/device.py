@@ -96,6 +96,7 @@ class Rangefinder:
         self.jitter_ps = 0  # the stop-time jitter the bisection assumes (calibrate measures it)
         self.jitter = "uniform"
         self._pending = None
+        self._measuring = 0  # > 0 while a measurement of many shots runs
         if calibration_file:
             self.load()
 
@@ -121,11 +122,14 @@ class Rangefinder:
         return p[3] is not None
 
     def result(self):
-        # (reading, actual_hz); the reading is NO_ECHO when nothing came back.
+        # (reading, actual_hz); the reading is NO_ECHO when nothing came back. A shot on its own
+        # is a measurement: the port is left idle after it.
         if not self.ready():
             raise ValueError("result: the shot is still under way; poll ready() first")
         port, actual_hz, _, reading = self._pending
         self._pending = None
+        if not self._measuring:
+            _idle(port)
         return reading, actual_hz
 
     def _read(self, freq_hz, port, average):
@@ -162,6 +166,14 @@ class Rangefinder:
         grid = port.grid if method == "bisection" else None
         model = self._jitter_model(method, jitter_ps, jitter, shots, average)
         s = stepper(f0_hz, sigma_um, method, gap_hz, grid, self.speed_mm_s, *model)
+        self._measuring += 1
+        try:
+            yield from self._run_stepper(s, port, average)
+        finally:  # also on an error: a board's shared clocks go back as they were
+            self._measuring -= 1
+            _idle(port)
+
+    def _run_stepper(self, s, port, average):
         while not s.done:
             yield from self._read(s.freq_hz, port, average)
             readings, actual_hz = self._last
@@ -206,6 +218,14 @@ class Rangefinder:
         if port is None:
             raise ValueError("this Rangefinder has no phase_port")
         _check_average(average)
+        self._measuring += 1
+        try:
+            yield from self._read_phases(freqs_hz, port, average)
+        finally:
+            self._measuring -= 1
+            _idle(port)
+
+    def _read_phases(self, freqs_hz, port, average):
         points = []
         for f in freqs_hz:
             yield from self._read(f, port, average)
@@ -322,6 +342,15 @@ class Rangefinder:
         center = 2 * r.distance_um * 1_000_000_000_000 // k + 1
         span = max(2 * r.width_um * 1_000_000_000_000 // k, 100_000)  # >= 100 ps
         sweep = jitter.Spread(center, span, f0_hz, self.pulse_port.grid, kind, per_edge=32)
+        self._measuring += 1
+        try:
+            self._sweep(sweep)
+        finally:
+            self._measuring -= 1
+            _idle(self.pulse_port)
+        return sweep.jitter_ps
+
+    def _sweep(self, sweep):
         while not sweep.done:
             for _ in self._read(sweep.freq_hz, self.pulse_port, 1):
                 self.sleep_ms(0)
@@ -332,7 +361,6 @@ class Rangefinder:
             if readings[0] >= self.pulse_port.max_count:
                 raise ValueError("calibration failed: the counter overflowed")
             sweep.feed(readings[0], actual_hz)
-        return sweep.jitter_ps
 
     def save(self):
         import json
@@ -359,6 +387,13 @@ class Rangefinder:
         saved = self.offsets.get("jitter")
         if isinstance(saved, list) and len(saved) == 2:
             self.jitter_ps, self.jitter = saved
+
+
+def _idle(port):
+    # A port may have idle(): the measurement is over, put what it shares back (a system clock).
+    idle = getattr(port, "idle", None)
+    if idle is not None:
+        idle()
 
 
 def _check_average(average):

@@ -222,7 +222,8 @@ class Spread:
     # (gauss). The sweep doubles its span until p is 1 at its first edge and 0 at its last, and
     # narrows it around the step where no edge sees both outcomes, down to 2 ps between edges
     # (then the jitter is 0 to this resolution); 7 sweeps at most. A last sweep spans the step
-    # alone, for a finer estimate.
+    # alone, for a finer estimate. Where a finite set has no edges that close, jitter_ps is 0
+    # and resolution_fs says how far apart the nearest edges that saw both sides were.
     # Sans-I/O, as the steppers: freq_hz, feed(count, actual_hz), done, then jitter_ps.
     def __init__(self, center_fs, span_fs, f0_hz, grid=None, jitter=UNIFORM, edges=16,
                  per_edge=16):  # fmt: skip
@@ -237,7 +238,8 @@ class Spread:
         self.edges, self.per_edge = edges, per_edge
         self.center_fs, self.span_fs = center_fs, span_fs
         self.sweeps = 0
-        self.zoomed = False
+        self.zoomed = self.narrowed = False
+        self.resolution_fs = None  # set when the jitter is found below the edges' spacing
         self.done = False
         self.jitter_ps = None
         self._plan()
@@ -256,10 +258,13 @@ class Spread:
         self._counts = [0] * len(self._plan_edges)
         self._shot = 0
         self.sweeps += 1
-        if len(self._plan_edges) < 3:
-            raise ValueError(
-                "the grid has too few clock edges near %d fs to sweep" % self.center_fs
-            )
+        if len(self._plan_edges) < 3:  # the set has too few edges here: wider, or done
+            if self.sweeps >= 7 or self.narrowed:
+                self.jitter_ps = 0  # below what the set's edges resolve (resolution_fs)
+                self.done = True
+                return None
+            self.span_fs *= 2
+            return self._plan()
         self.freq_hz = self._plan_edges[0][1][1]
 
     def feed(self, count, actual_hz=None):
@@ -284,11 +289,13 @@ class Spread:
         if not [c for c in n if 0 < c < m]:  # one step between two edges
             i = max(i for i in range(len(n)) if n[i] == m)
             gap = edges[i + 1] - edges[i]
+            self.resolution_fs = gap  # the jitter is below this: no edge saw both outcomes
             if gap <= 2000 or self.sweeps >= 7:  # under 2 ps apart: no jitter to speak of
                 self.jitter_ps = 0
                 self.done = True
                 return None
             self.center_fs, self.span_fs = (edges[i] + edges[i + 1]) // 2, gap // 2  # narrower
+            self.narrowed = True
             return self._plan()
         # The trapezoid rule over the edges; p (1 - p) from m shots is low by (m - 1) / m.
         area = moment = 0

@@ -79,13 +79,17 @@ class Target:
     def count(self, freq_hz):
         if freq_hz <= 0:
             raise ValueError("freq_hz must be > 0, got %r" % (freq_hz,))
+        return max(0, self.stop_time() * freq_hz // (_PS * self.speed_mm_s))
+
+    def stop_time(self):
+        # One shot's stop time T + delay + jitter, in units of 1 / (1e12 speed_mm_s) s (exact).
         self.shots += 1
         extra_ps = self.delay_ps
         if self.jitter_ps and self.jitter == "gauss":
             extra_ps += self.rng.gauss(self.jitter_ps)
         elif self.jitter_ps:
             extra_ps += self.rng.uniform(-self.jitter_ps, self.jitter_ps)
-        return max(0, self._time(extra_ps) * freq_hz // (_PS * self.speed_mm_s))
+        return self._time(extra_ps)
 
     def _time(self, extra_ps):
         # T + extra in units of 1/(_PS * speed) s: 2d/(1000 c) s = 2 d 1e9 / (1e12 c) s.
