@@ -3,12 +3,17 @@
 #
 # WIRING
 # Pico   pin  signal           to
-# GP6     9   CLOCK   (out)    the PIO square wave: the 74HC74's clock and one 74HC08 input
-# GP2     4   TRIGGER (out)    D of the 74HC74; its Q fires the emitter and sets the window latch,
-#                              so the window opens on a clock edge (synchronous start)
+# GP6     9   CLOCK   (out)    the PIO square wave: the 74LVC74A's clock and one 74LVC08A input
+# GP2     4   TRIGGER (out)    D of the 74LVC74A; its Q fires the emitter and sets the window
+#                              latch, so the window opens on a clock edge (synchronous start)
 # GP3     5   STOP    (in)     the window latch's reset side: high once the echo has closed it
-# GP7    10   COUNT   (in)     CLOCK AND WINDOW (74HC08): countio on PWM slice 3, channel B
+# GP7    10   COUNT   (in)     CLOCK AND WINDOW (74LVC08A): countio on PWM slice 3, channel B
 # 3V3    36, GND 38            both boards
+#
+# Logic at 3.3 V rated for the clock: 74LVC74A flip-flop (CP to Q 3.6 ns, fmax 250 MHz, typical
+# at 3.3 V: Philips 74LVC74A product specification, 1998) and 74LVC08A AND gate (2.6 ns typical
+# at 3.3 V: Philips 74LVC08A product specification, 1997). The 74HC parts are rated far lower at
+# 3.3 V. Their delays are delays in time: rf.calibrate(...) takes them off.
 #
 # The clock is the state machine's frequency / 2 with a whole divider k in 2..8 (a fractional
 # divider dithers the edges), read back from rp2pio: F/(2k) for a CPU clock F. The board also sets
@@ -25,24 +30,18 @@
 # >>> rf = rf_cp_pico.make()
 # >>> rf.measure(31_250_000, 100_000)
 
-import adafruit_pioasm
 import board
-import busio
 import countio
 import digitalio
 import microcontroller
-import pwmio
-import rp2pio
 
 from rangefinder import device, grids
-from rangefinder.si5351 import Grid, Si5351
 
-SQUARE = adafruit_pioasm.assemble(
-    """
+# Each clock's modules are imported where that clock is made: only what make(clock=...) needs.
+SQUARE = """
     set pins, 1
     set pins, 0
-    """
-)
+"""  # the PIO clock: a square wave, 2 cycles a period
 
 
 def clock_grid(cpu_clocks_hz, first_k, last_k=8, cycles=1, min_hz=1_000_000):
@@ -69,12 +68,18 @@ def set_cpu(grid, freq_hz):
 class WindowCounter:
     # countio counting the gated clock through the window; the subclasses make the clock.
     def __init__(self, trigger_pin, stop_pin, count_pin):
+        self.home_hz = microcontroller.cpu.frequency  # put back after each measurement (idle)
         self.max_count = 1 << 30
         self.counter = countio.Counter(count_pin, edge=countio.Edge.RISE)
         self.trigger = digitalio.DigitalInOut(trigger_pin)
         self.trigger.switch_to_output(value=False)
         self.stop = digitalio.DigitalInOut(stop_pin)
         self.stop.switch_to_input(pull=digitalio.Pull.DOWN)
+
+    def idle(self):
+        # The measurement is over: the CPU clock as it was.
+        if microcontroller.cpu.frequency != self.home_hz:
+            microcontroller.cpu.frequency = self.home_hz
 
     def fire(self):
         self.trigger.value = False
@@ -92,8 +97,12 @@ class CountioPort(WindowCounter):
     # The clock from a PIO square wave.
     def __init__(self, clock_pin, trigger_pin, stop_pin, count_pin, cpu_clocks=None):
         WindowCounter.__init__(self, trigger_pin, stop_pin, count_pin)
+        import adafruit_pioasm
+        import rp2pio
+
         self.grid = clock_grid(cpu_clocks or pll_clocks_hz(), 2, cycles=2)
-        self.sm = rp2pio.StateMachine(SQUARE, 2 * self.grid.freqs_hz[0], first_set_pin=clock_pin)
+        self.sm = rp2pio.StateMachine(adafruit_pioasm.assemble(SQUARE), 2 * self.grid.freqs_hz[0],
+                                      first_set_pin=clock_pin)  # fmt: skip
 
     def set_clock(self, freq_hz):
         near = self.grid.near(freq_hz)
@@ -127,6 +136,8 @@ class Si5351Port(WindowCounter):
     # The clock from an Si5351's CLK0: every exact whole-Hz frequency.
     def __init__(self, clock, trigger_pin, stop_pin, count_pin):
         WindowCounter.__init__(self, trigger_pin, stop_pin, count_pin)
+        from rangefinder.si5351 import Grid
+
         self.clock = clock
         self.grid = Grid(min_hz=1_000_000, max_hz=60_000_000)
 
@@ -138,6 +149,8 @@ class PwmPort(WindowCounter):
     # The clock from pwmio: F/k with a whole divider 1 and TOP = k - 1.
     def __init__(self, clock_pin, trigger_pin, stop_pin, count_pin, cpu_clocks=None):
         WindowCounter.__init__(self, trigger_pin, stop_pin, count_pin)
+        import pwmio
+
         self.grid = clock_grid(cpu_clocks or pll_clocks_hz(), 3)
         self.pwm = pwmio.PWMOut(clock_pin, duty_cycle=32768, frequency=self.grid.freqs_hz[0],
                                 variable_frequency=True)  # fmt: skip
@@ -152,16 +165,21 @@ class PwmPort(WindowCounter):
         return self.pwm.frequency  # read back: what the PWM really makes
 
 
-def make(calibration_file="/rf_cal.json", clock="pio", cpu_clocks_hz=None):
-    pins = (board.GP2, board.GP3, board.GP7)
+def make(calibration_file="/rf_cal.json", clock="pio", cpu_clocks_hz=None, trigger_pin=board.GP2,
+         stop_pin=board.GP3, count_pin=board.GP7, clock_pin=None, sda_pin=board.GP4,
+         scl_pin=board.GP5):  # fmt: skip
+    # clock_pin: the PIO clock's pin (GP6) or the PWM clock's (GP8: slice 4, off countio's 3).
+    pins = (trigger_pin, stop_pin, count_pin)
     if clock == "pio":
-        port = CountioPort(board.GP6, *pins, cpu_clocks=cpu_clocks_hz)
+        port = CountioPort(clock_pin or board.GP6, *pins, cpu_clocks=cpu_clocks_hz)
     elif clock == "pwm":
-        port = PwmPort(
-            board.GP8, *pins, cpu_clocks=cpu_clocks_hz
-        )  # slice 4: slice 3 is countio's (GP7)
+        port = PwmPort(clock_pin or board.GP8, *pins, cpu_clocks=cpu_clocks_hz)
     elif clock == "si5351":
-        i2c = LockedI2C(busio.I2C(board.GP5, board.GP4, frequency=400_000))
+        import busio
+
+        from rangefinder.si5351 import Si5351
+
+        i2c = LockedI2C(busio.I2C(scl_pin, sda_pin, frequency=400_000))
         port = Si5351Port(Si5351(i2c), *pins)
     else:
         raise ValueError("clock must be 'pio', 'pwm' or 'si5351', got %r" % (clock,))

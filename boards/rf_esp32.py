@@ -5,18 +5,23 @@
 # ESP32    signal            to
 # GPIO21   SDA               Si5351 SDA (the breakout has the pull-ups)
 # GPIO22   SCL               Si5351 SCL
-# GPIO25   TRIGGER (out)     D of a 74HC74 clocked by CLK0; its Q fires the emitter and sets the
+# GPIO25   TRIGGER (out)     D of a 74LVC74A clocked by CLK0; its Q fires the emitter and sets the
 #                            window latch, so the window opens on a clock edge (synchronous start)
 # GPIO26   STOP    (in)      the window latch's reset side: high once the echo has closed it
 # GPIO34   CLOCK   (in)      Si5351 CLK0: the edges counted (PCNT samples at 80 MHz: f <= 40 MHz)
 # GPIO35   WINDOW  (in)      the window latch's Q: PCNT counts only while it is high
 # 3V3, GND                   both boards
 #
+# Logic at 3.3 V rated for the clock: 74LVC74A flip-flop (CP to Q 3.6 ns, fmax 250 MHz, typical
+# at 3.3 V: Philips 74LVC74A product specification, 1998) and 74LVC08A AND gate (2.6 ns typical
+# at 3.3 V: Philips 74LVC08A product specification, 1997). The 74HC parts are rated far lower at
+# 3.3 V. Their delays are delays in time: rf.calibrate(...) takes them off.
+#
 # The PCNT is 16-bit (it resets at 32767): its IRQ_MAX flags a count that went past, which is
 # reported as an overflow, never as a smaller distance.
 #
 # Without an Si5351, make(clock="ledc") takes the clock from machine.PWM (LEDC) on GPIO18 (wire
-# it to GPIO34 and the 74HC74's clock). With a whole divider (a fractional one dithers the edges)
+# it to GPIO34 and the 74LVC74A's clock). With a whole divider (a fractional one dithers the edges)
 # LEDC makes only 80 MHz / 2**r: 6 frequencies between 1 and 40 MHz, a coarse grid.
 #
 # >>> import rf_esp32
@@ -97,13 +102,17 @@ class PcntPort:
         return self.max_count if self._over else n
 
 
-def make(calibration_file="rf_cal.json", clock="si5351"):
+def make(calibration_file="rf_cal.json", clock="si5351", sda_pin=21, scl_pin=22, i2c_id=0,
+         trigger_pin=25, stop_pin=26, clock_pin=34, window_pin=35, ledc_pin=18,
+         pcnt_unit=0):  # fmt: skip
     if clock == "si5351":
-        source, grid = Si5351(I2C(0, scl=Pin(22), sda=Pin(21), freq=400_000)), None
+        i2c = I2C(i2c_id, scl=Pin(scl_pin), sda=Pin(sda_pin), freq=400_000)
+        source, grid = Si5351(i2c), None
     elif clock == "ledc":
-        source, grid = LedcClock(Pin(18)), ledc_grid()
+        source, grid = LedcClock(Pin(ledc_pin)), ledc_grid()
     else:
         raise ValueError("clock must be 'si5351' or 'ledc', got %r" % (clock,))
-    port = PcntPort(source, Pin(25, Pin.OUT, value=0), Pin(26, Pin.IN), Pin(34, Pin.IN),
-                    Pin(35, Pin.IN), grid=grid)  # fmt: skip
+    port = PcntPort(source, Pin(trigger_pin, Pin.OUT, value=0), Pin(stop_pin, Pin.IN),
+                    Pin(clock_pin, Pin.IN), Pin(window_pin, Pin.IN), unit=pcnt_unit,
+                    grid=grid)  # fmt: skip
     return device.Rangefinder(port, calibration_file=calibration_file)

@@ -104,7 +104,7 @@ class PhasePort:
         return cycles * self.if_now_hz * vernier.TURN // self.f_sm % vernier.TURN
 
 
-def make(calibration_file="rf_cal.json"):
-    i2c = I2C(0, scl=Pin(5), sda=Pin(4), freq=400_000)
-    port = PhasePort(Si5351(i2c), Pin(8, Pin.IN), Pin(9, Pin.IN))
+def make(calibration_file="rf_cal.json", sda_pin=4, scl_pin=5, i2c_id=0, ref_pin=8, rx_pin=9):
+    i2c = I2C(i2c_id, scl=Pin(scl_pin), sda=Pin(sda_pin), freq=400_000)
+    port = PhasePort(Si5351(i2c), Pin(ref_pin, Pin.IN), Pin(rx_pin, Pin.IN))
     return device.Rangefinder(phase_port=port, calibration_file=calibration_file)

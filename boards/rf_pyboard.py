@@ -13,8 +13,8 @@
 # clock edges all fall on 84 MHz's (1.78 m apart), so the board also changes sysclk among the
 # supported settings from 48 MHz (below 36 MHz USB stops working; changing it while USB is in use
 # may upset USB, so measure from a script, or make(sysclks_hz=(168_000_000,))). That set holds 80
-# clocks of 1..84 MHz, and the bisection searches all of it at every step. Averaging and
-# calibration work as on every board.
+# clocks of 1..84 MHz, and the bisection searches all of it at every step; sysclk goes back as
+# it was after every measurement. Averaging and calibration work as on every board.
 #
 # >>> import rf_pyboard
 # >>> rf = rf_pyboard.make()
@@ -45,6 +45,7 @@ class TimerPort:
                                      polarity=pyb.Timer.RISING, callback=self._echo)  # fmt: skip
         self.grid = grid or timer_grid()  # a grids.Divided: it says how to make each clock
         self.max_count = _MASK
+        self.home_hz = pyb.freq()[0]  # sysclk, put back after each measurement (idle)
         self._start = None
         self._stop = None
 
@@ -62,6 +63,11 @@ class TimerPort:
         self.tim.prescaler(psc)
         return self.tim.source_freq() // (psc + 1)  # what the timer really counts at
 
+    def idle(self):
+        # The measurement is over: sysclk as it was (UARTs, timers and USB follow it).
+        if pyb.freq()[0] != self.home_hz:
+            pyb.freq(self.home_hz)
+
     def fire(self):
         self._stop = None
         # TRIGGER low now (forced: OC_INACTIVE would only act at a compare match), then high at
@@ -78,6 +84,6 @@ class TimerPort:
         return (self._stop - self._start) & _MASK
 
 
-def make(calibration_file="rf_cal.json", sysclks_hz=SYSCLKS_HZ):
-    port = TimerPort(grid=timer_grid(sysclks_hz))
+def make(calibration_file="rf_cal.json", sysclks_hz=SYSCLKS_HZ, trigger_pin="X3", stop_pin="X2"):
+    port = TimerPort(trigger_pin, stop_pin, grid=timer_grid(sysclks_hz))
     return device.Rangefinder(port, calibration_file=calibration_file)

@@ -132,3 +132,32 @@ def test_the_pwm_set_is_every_cpu_clock_over_every_whole_top():
     world.reset()
     grid = rf_cp_pico.make(calibration_file=None, clock="pwm").pulse_port.grid
     assert set(grid.freqs_hz) == every_cpu_clock_over(range(3, 9))
+
+
+def test_the_cpu_clock_is_put_back_after_each_measurement(rf):
+    rf.measure(31_250_000, 10_000)
+    assert microcontroller.cpu.frequency == 125_000_000
+
+
+def test_make_imports_only_what_the_chosen_clock_needs():
+    import subprocess
+
+    code = (
+        "import sys; sys.path[:0] = %r\n"
+        "import rf_cp_pico\n"
+        "from world import world\n"
+        "world.reset()\n"
+        "rf_cp_pico.make(calibration_file=None, clock='pwm')\n"
+        "print(sorted(m for m in ('rp2pio', 'adafruit_pioasm', 'busio') if m in sys.modules))\n"
+    ) % ([os.path.join(ROOT, "host_tests", "fakes"), os.path.join(ROOT, "boards"),
+          os.path.join(ROOT, "lib")],)  # fmt: skip
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip() == "[]"
+
+
+def test_ticks_from_the_supervisor_wrap_safely():
+    # supervisor.ticks_ms() wraps at 2**29 ms: a difference across the wrap stays small.
+    assert device.supervisor_ticks_diff(5, (1 << 29) - 5) == 10
+    assert device.supervisor_ticks_diff((1 << 29) - 5, 5) == -10
+    assert device.supervisor_ticks_diff(1200, 1000) == 200

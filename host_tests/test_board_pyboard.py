@@ -99,3 +99,9 @@ def test_no_stop_edge_is_no_echo():
     rf = rf_pyboard.make(calibration_file=None)
     rf.timeout_ms = 20
     assert rf.measure(84_000_000, 10_000).status == device.STATUS_NO_ECHO
+
+
+def test_sysclk_is_put_back_after_each_measurement():
+    rf = rf_pyboard.make(calibration_file=None)
+    rf.measure(84_000_000, 10_000)
+    assert pyb.freq()[0] == 168_000_000

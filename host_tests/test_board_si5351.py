@@ -109,3 +109,27 @@ def test_ledc_rounds_a_frequency_it_cannot_make_exactly():
         assert pwm.freq() == 998  # 998.4 Hz really (MicroPython's esp32 PWM docs)
     finally:
         machine._PORT["name"] = "rp2"
+
+
+@pytest.mark.parametrize("chip", ["RP2040", "RP2350"])
+def test_the_pico_counter_uses_its_own_chip_s_registers(chip):
+    # The fake's mem32 holds only that chip's PWM block: the other's addresses are a fault.
+    world.reset(chip=chip)
+    fake = FakeSi5351()
+    world.i2c_devices = {0x60: fake}
+    world.wiring = {"trigger": 2, "stop": 3, "count": 7, "clock": lambda: fake.freq(0)}
+    r = rf_pico_si5351.make(calibration_file=None).measure(30_000_000, 10_000)
+    assert r.status == pulse.OK and r.lo_um <= 7_500_000 <= r.hi_um
+
+
+def test_writing_the_rp2040_map_on_an_rp2350_is_a_fault_of_the_fake():
+    world.reset(chip="RP2350")
+    with pytest.raises(ValueError, match="not a PWM register on the RP2350"):
+        machine.mem32[0x40050000] = 0
+
+
+def test_the_pico_counter_refuses_an_unknown_chip():
+    world.reset(chip="STM32F405")
+    world.i2c_devices = {0x60: FakeSi5351()}
+    with pytest.raises(ValueError, match="unknown chip"):
+        rf_pico_si5351.make(calibration_file=None)

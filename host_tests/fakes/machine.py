@@ -79,21 +79,26 @@ class I2C:
 
 
 class _Mem32:
-    # The rp2 PWM slice registers (CSR, DIV, CTR, CC, TOP; stride 0x14) that the board files
-    # touch through machine.mem32. CTR counts the clock's rising edges on the B pin while the
-    # window is open (DIVMODE 2), 16 bits; other addresses are a fault.
-    BASES = (0x40050000, 0x400A8000)  # RP2040, RP2350
+    # The rp2 PWM slice registers (CSR, DIV, CTR, CC, TOP; stride 0x14) and INTR that the board
+    # files touch through machine.mem32, at the address map of the chip the world runs on
+    # (RP2040-DS 4.5.3; RP2350-DS 12.5.3). CTR counts the clock's rising edges on the B pin while
+    # the window is open (DIVMODE 2), 16 bits. Any other address is a fault: on an RP2350,
+    # 0x40050000 is not the PWM block.
+    MAPS = {"RP2040": (0x40050000, 8, 0xA4), "RP2350": (0x400A8000, 12, 0xF4)}
 
     def __init__(self):
         self.regs = {}
 
+    def _map(self):
+        return self.MAPS[world.chip]
+
     def _slot(self, addr):
-        for base, slices in zip(self.BASES, (8, 12)):  # RP2040 has 8 slices, RP2350 12
-            if base <= addr < base + slices * 0x14:
-                return (addr - base) // 0x14, (addr - base) % 0x14
-        if addr == self.BASES[0] + 0xA4:  # RP2040 INTR: raw wrap flags
+        base, slices, intr = self._map()
+        if base <= addr < base + slices * 0x14:
+            return (addr - base) // 0x14, (addr - base) % 0x14
+        if addr == base + intr:  # raw wrap flags
             return None, "INTR"
-        raise ValueError("fake mem32: address 0x%08x is not a PWM slice register" % addr)
+        raise ValueError("fake mem32: 0x%08x is not a PWM register on the %s" % (addr, world.chip))
 
     def __setitem__(self, addr, value):
         _, reg = self._slot(addr)
@@ -107,10 +112,13 @@ class _Mem32:
     def __getitem__(self, addr):
         s, reg = self._slot(addr)
         if reg == "INTR":
-            return sum(1 << n for n in range(8) if self._edges(n) > self._top(n))
+            return sum(1 << n for n in range(self._map()[1]) if self._edges(n) > self._top(n))
         if reg == 0x08:
             return self._edges(s) % (self._top(s) + 1) if self._counting(s) else 0
         return self.regs.get(addr, 0)
+
+    def _reg(self, n, offset, default):
+        return self.regs.get(self._map()[0] + 0x14 * n + offset, default)
 
     def _wired(self, n):
         # The slice whose channel B the counted signal enters (world.wiring["count"], a GPIO).
@@ -121,14 +129,14 @@ class _Mem32:
         # Rising edges counted: those of the window on the slice wired to it, divided by DIV.
         if not (self._counting(n) and self._wired(n)):
             return 0
-        div16 = self.regs.get(self.BASES[0] + 0x14 * n + 0x04, 0x10) or 4096
+        div16 = self._reg(n, 0x04, 0x10) or 4096
         return world.counted * 16 // div16
 
     def _top(self, n):
-        return self.regs.get(self.BASES[0] + 0x14 * n + 0x10, 0xFFFF)
+        return self._reg(n, 0x10, 0xFFFF)
 
     def _counting(self, n):
-        csr = self.regs.get(self.BASES[0] + 0x14 * n, 0)
+        csr = self._reg(n, 0x00, 0)
         return csr & 1 and (csr >> 4) & 3 == 2
 
 

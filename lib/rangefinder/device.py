@@ -34,15 +34,26 @@ except NameError:  # MicroPython has none built in
 STATUS_NO_ECHO = "no_echo"
 STATUS_OVERFLOW = "overflow"
 
+
+def supervisor_ticks_diff(a, b):
+    # a - b in ms for CircuitPython's supervisor.ticks_ms(), which wraps at 2**29 ms (6.2 days).
+    return ((a - b + (1 << 28)) & ((1 << 29) - 1)) - (1 << 28)
+
+
 try:  # MicroPython
     _ticks_ms, _ticks_diff, _sleep_ms = time.ticks_ms, time.ticks_diff, time.sleep_ms
-except AttributeError:  # CPython, for the host tests and host-side use
+except AttributeError:
+    try:  # CircuitPython: an int tick (its float monotonic() loses the ms after an hour)
+        from supervisor import ticks_ms as _ticks_ms
 
-    def _ticks_ms():
-        return int(time.monotonic() * 1000)
+        _ticks_diff = supervisor_ticks_diff
+    except ImportError:  # CPython, for the host tests and host-side use
 
-    def _ticks_diff(a, b):
-        return a - b
+        def _ticks_ms():
+            return int(time.monotonic() * 1000)
+
+        def _ticks_diff(a, b):
+            return a - b
 
     def _sleep_ms(ms):
         time.sleep(ms / 1000)
