@@ -15,6 +15,7 @@ class PWMOut:
         self.duty_cycle = duty_cycle
         self._variable = variable_frequency
         self._set(frequency)
+        world.clock_sources[pin.number] = self.true_hz  # the square wave on that pin
 
     def _set(self, f):
         big = microcontroller.cpu.frequency

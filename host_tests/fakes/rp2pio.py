@@ -4,6 +4,7 @@ arithmetic (research/board-peripherals.md 5.5) and its `frequency` read back."""
 from fractions import Fraction
 
 import microcontroller
+from world import world
 
 
 def _divider_256(frequency):
@@ -74,6 +75,8 @@ class StateMachine:
         self.program = program
         self.first_set_pin = first_set_pin
         self._set(frequency)
+        if first_set_pin is not None:  # a square wave on that pin (set 1, set 0): half the clock
+            world.clock_sources[first_set_pin.number] = lambda: self.true_hz() / 2
 
     def _set(self, frequency):
         # CircuitPython stores what it reports when it is set; the divider stays, so a later CPU

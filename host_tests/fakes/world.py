@@ -30,6 +30,7 @@ class World:
         self.fired = False
         self.counted = 0
         self.slices = {}  # RP2040 PWM slice -> who holds it
+        self.clock_sources = {}  # GPIO -> a function giving the square wave it carries (Hz)
         # The RP2040's GPIO input synchroniser: a PIO input is seen this many system clocks late
         # (RP2040/RP2350 datasheets, PIO INPUT_SYNC_BYPASS: 2 flip-flops unless bypassed).
         self.sync_clocks = 2
