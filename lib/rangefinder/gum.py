@@ -12,6 +12,8 @@
 
 from .vernier import SPEED_MM_S
 
+C0_MM_S = 299_792_458_000  # the speed of light in vacuum, exact (SI)
+
 
 class Contribution:
     def __init__(self, name, sensitivity, u_input):
@@ -97,7 +99,8 @@ def distance_budget(
     parts = [
         Contribution(name, per_deg, u_phase_deg),
         Contribution("frequency (eq. 11)", -distance_um / f_hz, u_f_hz),
-        Contribution("refractive index (eq. 11)", -distance_um, u_n),  # dD/dn = -D/n, n ~ 1
+        # dD/dn = -D/n: n = c0 / speed, the group index of the medium the speed is for.
+        Contribution("refractive index (eq. 11)", -distance_um * speed_mm_s / C0_MM_S, u_n),
     ]
     if reference is True:
         parts.append(Contribution("reference position (eq. 13)", per_deg, u_phase_deg))
