@@ -41,7 +41,8 @@ def test_out_of_range_conditions_are_errors():
     raises(ValueError, "wavelength_nm", air.refractivity, 100.0)
     raises(ValueError, "t_c", air.refractivity, 633.0, 200.0)
     raises(ValueError, "rh_percent", air.refractivity, 633.0, 20.0, 101325.0, 120.0)
-    raises(ValueError, "t_c", air.sound_speed_mm_s, 40.0)
+    raises(ValueError, "t_c", air.sound_speed_mm_s, 61.0)
+    raises(ValueError, "t_c", air.sound_speed_mm_s, -41.0)
     raises(ValueError, "p_pa", air.sound_speed_mm_s, 20.0, 50.0, 50_000.0)
     raises(ValueError, "n_ppb", air.light_speed_mm_s, -1)
 
@@ -49,3 +50,15 @@ def test_out_of_range_conditions_are_errors():
 def test_a_string_for_a_number_is_a_value_error():
     raises(ValueError, "t_c", air.sound_speed_mm_s, "20")
     raises(ValueError, "wavelength_nm", air.refractivity, "633")
+
+
+def test_sound_speed_covers_summer_and_winter_beyond_cramer():
+    # -20 and 50 degC: Cramer at 0 or 30 degC times the ideal-gas ratio; smooth at the seams and
+    # near the ideal gas's own sqrt(T) law (dry air: 0.6 m/s per K about 0 degC).
+    below, at0 = air.sound_speed_mm_s(-0.01, 0.0), air.sound_speed_mm_s(0.0, 0.0)
+    assert abs(at0 - below) <= 10
+    cold = air.sound_speed_mm_s(-20.0, 0.0)
+    assert abs(cold - at0 * ((253.15 / 273.15) ** 0.5)) <= 0.001 * cold
+    hot = air.sound_speed_mm_s(50.0, 50.0)
+    assert 359_000 < hot < 365_000
+    assert air.sound_speed_mm_s(35.0, 50.0) > air.sound_speed_mm_s(30.0, 50.0)

@@ -112,10 +112,14 @@ def light_speed_mm_s(n_ppb):
 
 def sound_speed_mm_s(t_c=20.0, rh_percent=50.0, p_pa=101325.0, co2_ppm=400.0):
     # The zero-frequency speed of sound in humid air, Cramer (1993) eq. (15) and table III, valid
-    # for 0..30 degC and 75..102 kPa; the water mole fraction from Davis (1992).
+    # for 0..30 degC and 75..102 kPa, good to about 3e-4; the water mole fraction from Davis
+    # (1992). From -40 to 0 degC and from 30 to 60 degC: Cramer at the nearer end of its range,
+    # times the ideal-gas ratio c(t) / c(end) of the same humid air. That ratio, held against
+    # Cramer across his whole 30 K, errs by up to 2.4e-4 (saturated air), so out there the speed
+    # is good to about 1e-3 (README, Air and sound).
     _numbers(t_c=t_c, rh_percent=rh_percent, p_pa=p_pa, co2_ppm=co2_ppm)
-    if not 0 <= t_c <= 30:
-        raise ValueError("t_c must be in [0, 30] degC for Cramer's equation, got %r" % (t_c,))
+    if not -40 <= t_c <= 60:
+        raise ValueError("t_c must be in [-40, 60] degC, got %r" % (t_c,))
     if not 75_000 <= p_pa <= 102_000:
         raise ValueError(
             "p_pa must be in [75000, 102000] Pa for Cramer's equation, got %r" % (p_pa,)
@@ -124,10 +128,17 @@ def sound_speed_mm_s(t_c=20.0, rh_percent=50.0, p_pa=101325.0, co2_ppm=400.0):
         raise ValueError("rh_percent must be in [0, 100], got %r" % (rh_percent,))
     if not 0 <= co2_ppm <= 10_000:
         raise ValueError("co2_ppm must be in [0, 10000], got %r" % (co2_ppm,))
-    t = t_c
-    xw = _xw(t_c, p_pa, rh_percent)
+    end = min(max(t_c, 0.0), 30.0)
+    c = _cramer(end, rh_percent, p_pa, co2_ppm)
+    if end != t_c:
+        c *= _ideal_gas(t_c, rh_percent, p_pa) / _ideal_gas(end, rh_percent, p_pa)
+    return int(c * 1000 + 0.5)
+
+
+def _cramer(t, rh_percent, p_pa, co2_ppm):
+    xw = _xw(t, p_pa, rh_percent)
     xc = co2_ppm * 1e-6
-    c = (
+    return (
         331.5024 + 0.603055 * t - 0.000528 * t * t
         + (51.471935 + 0.1495874 * t - 0.000782 * t * t) * xw
         + (-1.82e-7 + 3.73e-8 * t - 2.93e-10 * t * t) * p_pa
@@ -135,4 +146,13 @@ def sound_speed_mm_s(t_c=20.0, rh_percent=50.0, p_pa=101325.0, co2_ppm=400.0):
         - 2.835149 * xw * xw - 2.15e-13 * p_pa * p_pa + 29.179762 * xc * xc
         + 0.000486 * xw * p_pa * xc
     )  # fmt: skip
-    return int(c * 1000 + 0.5)
+
+
+def _ideal_gas(t_c, rh_percent, p_pa):
+    # sqrt(gamma R T / M) of dry air (Cp = 7R/2, M 28.9647 g/mol) mixed with water vapour
+    # (Cp = 4R, M 18.015 g/mol) at the mole fraction of Davis (1992): m/s.
+    xw = _xw(t_c, p_pa, rh_percent)
+    r = 8.314462618
+    cp = (1 - xw) * 3.5 * r + xw * 4.0 * r
+    m = (1 - xw) * 0.0289647 + xw * 0.018015
+    return (cp / (cp - r) * r * (t_c + 273.15) / m) ** 0.5
