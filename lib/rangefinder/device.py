@@ -17,7 +17,7 @@
 
 import time
 
-from . import grids, phasecal, pulse, vernier
+from . import calstore, grids, phasecal, pulse, vernier
 from .intmath import isqrt
 from .run import stepper
 
@@ -33,6 +33,7 @@ except NameError:  # MicroPython has none built in
 
 STATUS_NO_ECHO = "no_echo"
 STATUS_OVERFLOW = "overflow"
+STATUS_UNCALIBRATED = "uncalibrated"  # the saved calibration was lost: calibrate() again
 
 
 def supervisor_ticks_diff(a, b):
@@ -89,7 +90,7 @@ class Rangefinder:
     speed_mm_s = pulse.SPEED_MM_S  # the wave's speed; set it for sound or another medium
 
     def __init__(self, pulse_port=None, phase_port=None, timeout_ms=200, calibration_file=None,
-                 ticks_ms=None, ticks_diff=None, sleep_ms=None):  # fmt: skip
+                 ticks_ms=None, ticks_diff=None, sleep_ms=None, files=None):  # fmt: skip
         if pulse_port is None and phase_port is None:
             raise ValueError("need a pulse_port or a phase_port")
         if timeout_ms <= 0:
@@ -98,6 +99,8 @@ class Rangefinder:
         self.phase_port = phase_port
         self.timeout_ms = timeout_ms
         self.calibration_file = calibration_file
+        self.files = files  # what the calibration is written through (calstore.Files)
+        self.uncalibrated = False  # True when a saved calibration was lost: measure refuses
         self.ticks_ms = ticks_ms or _ticks_ms
         self.ticks_diff = ticks_diff or _ticks_diff
         self.sleep_ms = sleep_ms or _sleep_ms
@@ -177,6 +180,9 @@ class Rangefinder:
         grid = port.grid if method == "bisection" else None
         model = self._jitter_model(method, jitter_ps, jitter, shots, average)
         s = stepper(f0_hz, sigma_um, method, gap_hz, grid, self.speed_mm_s, *model)
+        if self.uncalibrated:
+            self._result = Failed(s.method, STATUS_UNCALIBRATED, [])
+            return
         self._measuring += 1
         try:
             yield from self._run_stepper(s, port, average)
@@ -210,18 +216,21 @@ class Rangefinder:
         self._result = r
 
     def measure(self, f0_hz, sigma_um=None, method="bisection", gap_hz=None, average=1,
-                raise_timeout=False, jitter_ps=None, jitter=None, shots=None):  # fmt: skip
+                raise_timeout=False, jitter_ps=None, jitter=None, shots=None,
+                raise_uncalibrated=False):  # fmt: skip
         # A pulsed measurement; average: shots per frequency (their median count is fed).
         # jitter_ps, jitter: the stop-time jitter (None: what calibrate measured); shots: the
         # most shots in all, the rest of them dithered finer than the jitter (jitter.py).
         for _ in self._pulse(f0_hz, sigma_um, method, gap_hz, average, jitter_ps, jitter, shots):
             self.sleep_ms(0)
-        return self._finish(raise_timeout)
+        return self._finish(raise_timeout, raise_uncalibrated)
 
-    def _finish(self, raise_timeout):
+    def _finish(self, raise_timeout, raise_uncalibrated=False):
         r = self._result
         if raise_timeout and r.status == STATUS_NO_ECHO:
             raise TimeoutError("no echo within %d ms" % self.timeout_ms)
+        if raise_uncalibrated and r.status == STATUS_UNCALIBRATED:
+            raise ValueError(_LOST % self.calibration_file)
         return r
 
     def _phases(self, freqs_hz, average):
@@ -229,6 +238,9 @@ class Rangefinder:
         if port is None:
             raise ValueError("this Rangefinder has no phase_port")
         _check_average(average)
+        if self.uncalibrated:
+            self._result = Failed("phase", STATUS_UNCALIBRATED, [])
+            return
         self._measuring += 1
         try:
             yield from self._read_phases(freqs_hz, port, average)
@@ -296,6 +308,15 @@ class Rangefinder:
             raise ValueError("known_um must be >= 0, got %r" % (known_um,))
         if f0_hz is None and not freqs_hz:
             raise ValueError("calibrate needs f0_hz (pulse) or freqs_hz (phase), or both")
+        lost, self.uncalibrated = self.uncalibrated, False  # measuring is what calibrating is
+        try:
+            return self._calibrate(known_um, f0_hz, sigma_um, method, freqs_hz, average, jitter,
+                                   shots)  # fmt: skip
+        except BaseException:
+            self.uncalibrated = lost
+            raise
+
+    def _calibrate(self, known_um, f0_hz, sigma_um, method, freqs_hz, average, jitter, shots):
         if f0_hz is not None:
             self._check_range(known_um)
             kept = self.offsets
@@ -374,30 +395,25 @@ class Rangefinder:
             sweep.feed(readings[0], actual_hz)
 
     def save(self):
-        import json
-
         try:
-            with open(self.calibration_file, "w") as f:
-                json.dump(self.offsets, f)
+            calstore.save(self.calibration_file, self.offsets, self.files)
         except OSError as e:
             # CircuitPython's drive is read-only to code unless boot.py remounts it.
             raise OSError("cannot write %s (%r): is the filesystem writable?"
                           % (self.calibration_file, e)) from e  # fmt: skip
 
     def load(self):
-        import json
-
-        try:
-            with open(self.calibration_file) as f:
-                offsets = json.load(f)
-        except OSError:  # no calibration saved yet
-            offsets = {}
-        except ValueError:  # a file cut short (power lost while saving): calibrate again
-            offsets = {}
-        self.offsets = offsets if isinstance(offsets, dict) else {}
+        # A file cut short falls back to the one before it; with none whole, the Rangefinder is
+        # uncalibrated (measure says so) until calibrate() runs again. No file at all is a
+        # board never calibrated: it measures, uncalibrated, as it always has.
+        state, self.offsets = calstore.load(self.calibration_file, self.files)
+        self.uncalibrated = state == calstore.LOST
         saved = self.offsets.get("jitter")
         if isinstance(saved, list) and len(saved) == 2:
             self.jitter_ps, self.jitter = saved
+
+
+_LOST = "the calibration in %s was lost (cut short, no good backup): calibrate() again"
 
 
 def _idle(port):
