@@ -37,9 +37,9 @@ BUDGETS = {
 }
 # A module added since gets this until it is given its own budget above (the largest module,
 # device.py, was 3519 B). All of lib/ together was 22059 B; 28705 B with the whole-set search and
-# jitter.py (raised then).
+# jitter.py, 32827 B with calstore.py and the board effects (raised each time).
 NEW_MODULE_BUDGET = 4096
-TOTAL_BUDGET = 32 * 1024
+TOTAL_BUDGET = 40 * 1024
 
 
 def mpy_sizes(tmp_path):
