@@ -25,11 +25,11 @@ BUDGETS = {
     "rangefinder/gum.py": 3712,  # 3063
     "rangefinder/jitter.py": 5376,  # 4447 with the dither and the jitter sweep
     "rangefinder/multifreq.py": 2048,  # 1683
-    "rangefinder/phasecal.py": 512,  # 421
+    "rangefinder/phasecal.py": 768,  # 421; 603 with its checks (raised then)
     "rangefinder/plan.py": 1344,  # 1069
     "rangefinder/pulse.py": 2176,  # 1776
     "rangefinder/ranges.py": 448,  # 365
-    "rangefinder/run.py": 896,  # 742
+    "rangefinder/run.py": 1152,  # 742; 916 with the jitter and its checks (raised then)
     "rangefinder/si5351.py": 2624,  # 1636; 2173 with the whole-set search (raised then)
     "rangefinder/sim.py": 2112,  # 1747
     "rangefinder/sweep.py": 1152,  # 940

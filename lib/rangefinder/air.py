@@ -7,6 +7,8 @@
 
 import math
 
+from .check import one_of
+
 C_MM_S = 299792458000  # the speed of light in vacuum, exact
 
 # Ciddor (1996): dispersion of standard air (15 degC, 101325 Pa, dry, 450 ppm CO2) and of water
@@ -77,7 +79,7 @@ def refractivity(
     w0, w1, w2, w3 = _W
     r_as = (k1 / (k0 - s) + k3 / (k2 - s)) * 1e-8
     r_ws = 1.022e-8 * (w0 + w1 * s + w2 * s * s + w3 * s * s * s)
-    if group:
+    if one_of("group", group, (True, False)):
         r_as += 2e-8 * s * (k1 / (k0 - s) ** 2 + k3 / (k2 - s) ** 2)
         r_ws += 1.022e-8 * (2 * w1 * s + 4 * w2 * s * s + 6 * w3 * s * s * s)
     r_axs = r_as * (1 + 0.534e-6 * (co2_ppm - 450))

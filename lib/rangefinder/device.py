@@ -18,6 +18,7 @@
 import time
 
 from . import calstore, grids, phasecal, pulse, vernier
+from .check import items, whole
 from .intmath import isqrt
 from .run import stepper
 
@@ -74,12 +75,18 @@ class Failed:
 
 
 def median(values):
+    items("values", values)
+    for v in values:
+        whole("values (counts)", v, 0)
     s = sorted(values)
     return s[(len(s) - 1) // 2]  # the lower median: an int, one of the readings
 
 
 def circular_mean_mdeg(phases):
     # The mean of phases spread over less than half a turn, across the 0/360 wrap.
+    items("phases", phases)
+    for p in phases:
+        whole("phases (mdeg)", p, 0, vernier.TURN - 1)
     p0 = phases[0]
     half = vernier.TURN // 2
     total = sum((p - p0 + half) % vernier.TURN - half for p in phases)

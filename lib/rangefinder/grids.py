@@ -9,7 +9,19 @@
 # the (N0+1)-th edge at the middle (eqs. 28-29); on a sparse set that edge is often far from any
 # frequency, and the run ends coarse wider than the set allows.
 
+from .check import whole
 from .pulse import positive
+
+
+def _interval(iv):
+    # (a, b, c, d): a/b <= T < c/d, ints, b > 0 and d >= 0 (d = 0: no upper end yet).
+    if not isinstance(iv, tuple) or len(iv) != 4:
+        raise ValueError("iv must be a tuple (a, b, c, d) of ints, got %r" % (iv,))
+    whole("iv[0]", iv[0], 0)
+    whole("iv[1]", iv[1], 1)
+    whole("iv[2]", iv[2], 1)
+    whole("iv[3]", iv[3], 0)
+    return iv
 
 
 def nearest_edge(iv, min_hz, max_hz, neighbours):
@@ -18,7 +30,9 @@ def nearest_edge(iv, min_hz, max_hz, neighbours):
     # either side, so the set's neighbours of j/t (neighbours(x) for x = floor(j/t)) hold the
     # best f for that j, and looking at every j that can have an edge inside finds the best of
     # the whole set. Returns (f, counts looked at); f is None if no edge of the set is inside.
-    a, b, c, d = iv
+    a, b, c, d = _interval(iv)
+    whole("min_hz", min_hz, 1)
+    whole("max_hz", max_hz, min_hz)
     bd2, m = 2 * b * d, a * d + c * b  # t = m / bd2
     best = None
     j_lo = a * min_hz // b + 1  # j/f > a/b needs j > a*min_hz/b
@@ -73,8 +87,10 @@ class Continuous:
 def with_top(f, top_hz):
     # The nearest edge's frequency, and the set's highest: where its period is short enough to
     # put several edges inside, the stepper's scoring prefers it.
+    whole("top_hz", top_hz, 1)
     if f is None:
         return []
+    whole("f", f, 1)
     return [f] if f == top_hz else [f, top_hz]
 
 
@@ -120,8 +136,9 @@ def rp2040_sys_hz(min_hz=1, max_hz=200_000_000, xtal_hz=12_000_000):
     # The RP2040/RP2350 system clocks: f = xtal * FBDIV / (PD1 * PD2), FBDIV 16..320, PD1 and PD2
     # 1..7, VCO = xtal * FBDIV in [750, 1600] MHz (pico-sdk check_sys_clock_khz). machine.freq()
     # sets it in whole kHz, so only whole-kHz clocks are offered. Sorted, no repeats.
-    for name, v in (("min_hz", min_hz), ("max_hz", max_hz), ("xtal_hz", xtal_hz)):
-        positive(name, v)
+    whole("min_hz", min_hz, 1)
+    whole("max_hz", max_hz, min_hz)
+    whole("xtal_hz", xtal_hz, 1_000_000, 50_000_000)  # the RP2040's crystal range (datasheet)
     clocks = set()
     for fbdiv in range(16, 321):
         vco = xtal_hz * fbdiv
@@ -139,6 +156,9 @@ class Divided(Table):
     # The clocks a board makes by dividing a source clock: f = source / k, whole Hz, for each
     # source clock it can set and each whole divider k it has. setting(f) says how to make f.
     def __init__(self, sources_hz, dividers, min_hz=1, max_hz=None):
+        whole("min_hz", min_hz, 1)
+        if max_hz is not None:
+            whole("max_hz", max_hz, min_hz)
         self.sources_hz = set(sources_hz)
         self.dividers = sorted(set(dividers))
         if not self.dividers or not all(isinstance(k, int) and k > 0 for k in self.dividers):
@@ -168,7 +188,9 @@ def rp2040_pll(divider=1, min_hz=1, max_hz=200_000_000, xtal_hz=12_000_000, sm_d
     # counter that needs `divider` clock cycles per count (2 for the PIO loop) behind a whole
     # clock divider k in 1..sm_dividers (a PIO state machine's CLKDIV; a fractional one dithers).
     # setting(f) gives (f_sys, divider * k).
-    for name, v in (("divider", divider), ("sm_dividers", sm_dividers)):
-        positive(name, v)
+    whole("divider", divider, 1, 1000)
+    whole("sm_dividers", sm_dividers, 1, 65536)  # CLKDIV's integer part
+    whole("min_hz", min_hz, 1)
+    whole("max_hz", max_hz, min_hz)
     sys_hz = rp2040_sys_hz(sys_min_hz, sys_max_hz, xtal_hz)
     return Divided(sys_hz, [divider * k for k in range(1, sm_dividers + 1)], min_hz, max_hz)

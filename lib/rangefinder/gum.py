@@ -10,6 +10,7 @@
 # sum of squares of the contributions, the inputs being uncorrelated), the coverage factor k and
 # the expanded uncertainty U = k * u_c. Phases are in degrees, frequencies in Hz, distances in um.
 
+from .check import one_of, real
 from .vernier import SPEED_MM_S
 
 C0_MM_S = 299_792_458_000  # the speed of light in vacuum, exact (SI)
@@ -50,19 +51,24 @@ class Budget:
         return "\n".join(lines)
 
 
-def _number(value):
-    # An int or a float (numpy's float32 too, for the single-precision checks), never a str.
-    return not isinstance(value, (str, bytes)) and value == value * 1
-
-
 def _positive(name, value):
-    if not (_number(value) and value > 0):
-        raise ValueError("%s must be a number > 0, got %r" % (name, value))
+    # A finite number > 0 (floats too, numpy's float32 for the single-precision checks).
+    real(name, value, 0, above=True)
 
 
 def _non_negative(name, value):
-    if not (_number(value) and value >= 0):
-        raise ValueError("%s must be a number >= 0, got %r" % (name, value))
+    real(name, value, 0)
+
+
+def _common(k, speed_mm_s):
+    _positive("k", k)
+    _positive("speed_mm_s", speed_mm_s)
+
+
+def _reference(reference):
+    # True (the same instrument), False (none), or a standard uncertainty in um.
+    if reference is not True and reference is not False:
+        real("reference (True, False or an uncertainty in um)", reference, 0)
 
 
 def distance_budget(
@@ -88,6 +94,8 @@ def distance_budget(
     _non_negative("u_phase_deg", u_phase_deg)
     _non_negative("u_f_hz", u_f_hz)
     _non_negative("u_n", u_n)
+    _common(k, speed_mm_s)
+    _reference(reference)
     lam_um = 500.0 * speed_mm_s / f_hz
     per_deg = lam_um / 360.0
     name = "phase at %.6g Hz (eq. 11)" % f_hz
@@ -129,8 +137,11 @@ def integer_budget(
     #   moves N by -(f'/df) 2nD/c, one in f' by (f/df) 2nD/c. A u_df_hz given is the paper's form:
     #   f with 2nD/c and the step df with -(f/df) 2nD/c.
     _positive("f_hz", f_hz)
-    if not 0 < df_hz < f_hz:
+    _positive("df_hz", df_hz)
+    if not df_hz < f_hz:
         raise ValueError("df_hz must be in (0, f_hz=%r), got %r" % (f_hz, df_hz))
+    _common(k, speed_mm_s)
+    one_of("correlated", correlated, (True, False))
     _non_negative("distance_um", distance_um)
     _non_negative("u_phase_deg", u_phase_deg)
     _non_negative("u_f_hz", u_f_hz)
@@ -191,6 +202,12 @@ def plan(
     _positive("range_um", range_um)
     _positive("u_phase_deg", u_phase_deg)
     _positive("target_U_um", target_U_um)
+    _non_negative("u_f_hz", u_f_hz)
+    _non_negative("u_n", u_n)
+    _common(k, speed_mm_s)
+    _reference(reference)
+    if f_max_hz is not None:
+        _positive("f_max_hz", f_max_hz)
     p = Plan()
     p.feasible = False
     # D_max a little beyond the range, so a target at its far end is not at the window's end.

@@ -18,6 +18,7 @@
 # Integer math: times in femtoseconds (_fs); F and its density from a table in steps of J/8.
 
 from . import pulse
+from .check import one_of, whole
 from .intmath import isqrt
 from .pulse import COARSE, INCONSISTENT, OK, SPEED_MM_S, positive
 
@@ -47,6 +48,7 @@ def _table(table, x, s, end):
 
 def cdf(x_fs, j_fs, kind):
     # F(x / J) * 2**16: the probability that the jitter is below x.
+    _law(x_fs, j_fs, kind)
     if kind == UNIFORM:
         return min(max((x_fs + j_fs) * (_ONE // 2) // j_fs, 0), _ONE)
     v = _table(_CDF, x_fs, j_fs, _ONE)
@@ -55,14 +57,24 @@ def cdf(x_fs, j_fs, kind):
 
 def density(x_fs, j_fs, kind):
     # J * F'(x / J) * 2**16: the jitter's density at x, in units of 1/J.
+    _law(x_fs, j_fs, kind)
     if kind == UNIFORM:
         return _ONE // 2 if -j_fs < x_fs < j_fs else 0
     return _table(_PDF, x_fs, j_fs, 0)
 
 
+def _law(x_fs, j_fs, kind):
+    whole("x_fs", x_fs)
+    whole("j_fs", j_fs, 1)
+    one_of("jitter", kind, (UNIFORM, GAUSS))
+
+
 def edge_near(t_fs, f0_hz, grid, reach_fs):
     # (j, f): the clock edge j/f nearest t of what the grid offers within reach_fs of it, or None.
     # grid None: every whole Hz, around the count f0 gives at t.
+    whole("t_fs", t_fs, 0)
+    whole("f0_hz", f0_hz, 1)
+    whole("reach_fs", reach_fs, 0)
     j0 = max(1, (t_fs * f0_hz + _FS // 2) // _FS)
     aim = max(1, (j0 * _FS + t_fs // 2) // max(t_fs, 1))
     if grid is None:

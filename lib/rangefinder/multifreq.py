@@ -59,8 +59,9 @@ def _norm2(c_hi, coef_lo, c_lo, coef_hi):
 def resolve_many(points, speed_mm_s=SPEED_MM_S, window=0, u_phase_mdeg=0):
     # points: [(f_hz, p_mdeg), ...]. Targets in [window * R, (window + 1) * R), R the range of the
     # smallest level. u_phase_mdeg: the standard uncertainty of each phase (0: not stated).
-    if len(points) < 2:
-        raise ValueError("points must hold at least two (f_hz, p_mdeg), got %d" % len(points))
+    _check("speed_mm_s", speed_mm_s, 1)
+    if not isinstance(points, (list, tuple)) or len(points) < 2:
+        raise ValueError("points must hold at least two (f_hz, p_mdeg), got %r" % (points,))
     for point in points:
         if not isinstance(point, tuple) or len(point) != 2:
             raise ValueError("points must be (f_hz, p_mdeg) pairs, got %r" % (point,))

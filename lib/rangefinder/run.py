@@ -1,5 +1,6 @@
 # One call for a whole pulsed measurement: make the stepper, take its shots, return its result.
 
+from .check import whole
 from .pulse import SPEED_MM_S, Bisection
 from .sweep import FDec, FInc, Single
 
@@ -9,6 +10,8 @@ METHODS = ("bisection", "finc", "fdec", "single")
 def stepper(f0_hz, sigma_um=None, method="bisection", gap_hz=None, grid=None,
             speed_mm_s=SPEED_MM_S, jitter_ps=0, jitter="uniform", shots=None):  # fmt: skip
     # jitter_ps, jitter, shots: the stop-time jitter and the most shots to take (jitter.py).
+    if gap_hz is not None:  # only F-inc and F-dec use it; a loop over the methods may pass it
+        whole("gap_hz", gap_hz, 1)
     if method == "bisection":
         if jitter_ps or shots is not None or jitter != "uniform":
             from .jitter import Bisection as Jittered  # only where it is asked for

@@ -9,6 +9,7 @@
 # offered only where b/c is exact, so the core's whole-Hz arithmetic is exact too.
 
 from . import grids
+from .check import whole
 
 _VCO_MIN_HZ = 600_000_000
 _VCO_MAX_HZ = 900_000_000
@@ -22,7 +23,9 @@ def _gcd(a, b):
 
 
 def plan(freq_hz, xtal_hz=25_000_000):
-    # (a, b, c, d, r) with xtal * (a + b/c) / (d * r) == freq_hz exactly, or None.
+    # (a, b, c, d, r) with xtal * (a + b/c) / (d * r) == freq_hz exactly, or None. The crystal:
+    # 10..40 MHz (AN619: 25 or 27 MHz crystals, a 10..40 MHz clock on CLKIN).
+    whole("xtal_hz", xtal_hz, 10_000_000, 40_000_000)
     if not 2_500 <= freq_hz <= 150_000_000:
         raise ValueError("freq_hz must be in [2500, 150000000], got %r" % (freq_hz,))
     for rdiv in range(8):
@@ -48,6 +51,11 @@ class Grid:
     # for; split() searches them all for the edge nearest the interval's middle (grids.py). About
     # three whole-Hz frequencies in four have an exact plan, so neither looks far.
     def __init__(self, xtal_hz=25_000_000, min_hz=2_500, max_hz=150_000_000, span=3, reach=2000):
+        whole("xtal_hz", xtal_hz, 10_000_000, 40_000_000)
+        whole("min_hz", min_hz, 1)
+        whole("max_hz", max_hz, min_hz)
+        whole("span", span, 1, 1000)
+        whole("reach", reach, 1, 1_000_000)
         self.xtal_hz = xtal_hz
         self.min_hz = max(min_hz, 2_500)
         self.max_hz = min(max_hz, 150_000_000)
@@ -100,6 +108,9 @@ def _params(p1, p2, p3):
 
 def encode(a, b, c):
     # AN619 eq. for a + b/c: P1 = 128a + floor(128b/c) - 512, P2 = 128b - c floor(128b/c), P3 = c.
+    whole("a", a, 4, 2047)  # P1 >= 0, 18 bits
+    whole("c", c, 1, _C_MAX)
+    whole("b", b, 0, c)
     f = 128 * b // c
     return 128 * a + f - 512, 128 * b - c * f, c
 

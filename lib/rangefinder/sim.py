@@ -3,6 +3,7 @@
 # phase noise and zero-phase offset. No floats, no clock, no I/O: the same seed gives the same
 # readings on CPython, MicroPython and a micro:bit.
 
+from .check import one_of, whole
 from .pulse import SPEED_MM_S
 
 _PS = 1_000_000_000_000  # picoseconds per second
@@ -53,18 +54,14 @@ class Target:
         phase_noise_mdeg=0,
         offset_mdeg=0,
     ):
-        if not isinstance(distance_um, int) or distance_um < 0:
-            raise ValueError("distance_um must be an int >= 0, got %r" % (distance_um,))
-        if not isinstance(delay_ps, int) or delay_ps < 0:
-            raise ValueError("delay_ps must be an int >= 0, got %r" % (delay_ps,))
-        if speed_mm_s <= 0:
-            raise ValueError("speed_mm_s must be > 0, got %r" % (speed_mm_s,))
-        if not isinstance(jitter_ps, int) or jitter_ps < 0:
-            raise ValueError("jitter_ps must be an int >= 0, got %r" % (jitter_ps,))
-        if jitter not in ("uniform", "gauss"):
-            raise ValueError("jitter must be 'uniform' or 'gauss', got %r" % (jitter,))
-        if phase_noise_mdeg < 0:
-            raise ValueError("phase_noise_mdeg must be >= 0, got %r" % (phase_noise_mdeg,))
+        whole("distance_um", distance_um, 0)
+        whole("speed_mm_s", speed_mm_s, 1)
+        whole("delay_ps", delay_ps, 0)
+        whole("jitter_ps", jitter_ps, 0)
+        one_of("jitter", jitter, ("uniform", "gauss"))
+        whole("phase_noise_mdeg", phase_noise_mdeg, 0, TURN)
+        whole("offset_mdeg", offset_mdeg, -TURN, TURN)
+        whole("seed", seed, 0, 0xFFFFFFFF)
         self.distance_um = distance_um
         self.speed_mm_s = speed_mm_s
         self.delay_ps = delay_ps

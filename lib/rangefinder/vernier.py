@@ -32,6 +32,7 @@ def phase(distance_um, freq_hz, speed_mm_s=SPEED_MM_S):
     # The residual phase of a target (eq. 5): (2 d f / c) turns, mod 1, rounded down.
     _check("distance_um", distance_um, 0)
     _check("freq_hz", freq_hz, 1)
+    _check("speed_mm_s", speed_mm_s, 1)
     return 2 * distance_um * freq_hz * TURN // (1000 * speed_mm_s) % TURN
 
 
@@ -62,6 +63,7 @@ def resolve(p1_mdeg, p2_mdeg, f_hz, df_hz, speed_mm_s=SPEED_MM_S, window=0, u_ph
     _check("df_hz", df_hz, 1, f_hz)
     _check("speed_mm_s", speed_mm_s, 1)
     _check("u_phase_mdeg", u_phase_mdeg, 0)
+    _check("window", window, 0)
     f2 = f_hz + df_hz
     b = df_hz * TURN
     u = max(u_phase_mdeg, 1)
