@@ -64,6 +64,8 @@ SKIP = {  # not for callers' numbers: protocol objects, or pure helpers named fo
 
 
 def public_callables():
+    # Functions and classes (their constructors), then the public methods of each class, called
+    # on an instance made from sensible values.
     for info in pkgutil.iter_modules(rangefinder.__path__):
         if info.name in SKIP:
             continue
@@ -75,6 +77,26 @@ def public_callables():
             if qual in SKIP or not callable(obj):
                 continue
             yield qual, obj
+            if inspect.isclass(obj):
+                for mname, meth in sorted(inspect.getmembers(obj, inspect.isfunction)):
+                    if not mname.startswith("_") and qual + "." + mname not in SKIP:
+                        yield qual + "." + mname, _bound(obj, meth)
+
+
+def _bound(cls, meth):
+    # meth as a plain function of its own parameters, on a fresh instance each call.
+    def call(**kwargs):
+        params = _params(cls.__init__)
+        instance = cls(**{p.name: good_value(p.name, p) for p in params})
+        return meth(instance, **kwargs)
+
+    call.__signature__ = inspect.Signature(_params(meth))
+    return call
+
+
+def _params(fn):
+    return [p for p in inspect.signature(fn).parameters.values()
+            if p.name != "self" and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)]  # fmt: skip
 
 
 def good_value(name, param):

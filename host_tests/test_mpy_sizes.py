@@ -18,8 +18,9 @@ BUDGETS = {
     "rangefinder/__init__.py": 128,  # 79
     "rangefinder/air.py": 3072,  # 2516
     # device.py: 3519; 4269 after the calibration checks; 5143 with the jitter and the delay
-    # interval (raised each time).
-    "rangefinder/device.py": 6144,
+    # interval; 6192 with the calibration store, idle ports and the port checks (raised each
+    # time).
+    "rangefinder/device.py": 7168,
     "rangefinder/device_async.py": 512,  # 385
     "rangefinder/grids.py": 2752,  # 989; 2273 with the whole-set search and Divided (raised then)
     "rangefinder/gum.py": 3712,  # 3063

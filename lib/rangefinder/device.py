@@ -100,8 +100,13 @@ class Rangefinder:
                  ticks_ms=None, ticks_diff=None, sleep_ms=None, files=None):  # fmt: skip
         if pulse_port is None and phase_port is None:
             raise ValueError("need a pulse_port or a phase_port")
-        if timeout_ms <= 0:
-            raise ValueError("timeout_ms must be > 0, got %r" % (timeout_ms,))
+        whole("timeout_ms", timeout_ms, 1, 60_000)  # a shot comes back in microseconds
+        for name, port in (("pulse_port", pulse_port), ("phase_port", phase_port)):
+            for need in ("set_clock", "fire", "poll"):
+                if port is not None and not hasattr(port, need):
+                    raise ValueError("%s must have set_clock, fire and poll: no %s" % (name, need))
+        if pulse_port is not None:
+            whole("pulse_port.max_count", getattr(pulse_port, "max_count", None), 1)
         self.pulse_port = pulse_port
         self.phase_port = phase_port
         self.timeout_ms = timeout_ms

@@ -75,6 +75,7 @@ class Continuous:
         return list(range(bottom, top + 1))
 
     def split(self, iv, freq_hz):
+        whole("freq_hz", freq_hz, 1)
         if self.max_hz is None:
             return self.near(freq_hz)
         lo, hi = self.min_hz, self.max_hz
@@ -122,6 +123,7 @@ class Table:
         return self.freqs_hz[max(0, lo - self.span) : lo + self.span]
 
     def split(self, iv, freq_hz):
+        whole("freq_hz", freq_hz, 1)
         fs = self.freqs_hz
         f, self.looked_at = nearest_edge(iv, fs[0], fs[-1], self._around)
         return with_top(f, fs[-1])

@@ -285,6 +285,9 @@ class Spread:
         if not isinstance(count, int) or count < 0:
             raise ValueError("count must be an int >= 0, got %r" % (count,))
         i = self._shot // self.per_edge
+        if actual_hz is not None and actual_hz != self._plan_edges[i][1][1]:
+            raise ValueError("actual_hz must be the frequency asked, %d Hz, got %r"
+                             % (self._plan_edges[i][1][1], actual_hz))  # fmt: skip
         self._counts[i] += count >= self._plan_edges[i][1][0]
         self._shot += 1
         if self._shot < self.per_edge * len(self._plan_edges):

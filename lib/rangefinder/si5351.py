@@ -82,10 +82,12 @@ class Grid:
         return found
 
     def split(self, iv, freq_hz):
+        whole("freq_hz", freq_hz, 1)
         f, self.looked_at = grids.nearest_edge(iv, self.min_hz, self.max_hz, self._around)
         return grids.with_top(f, self.top_hz)
 
     def near(self, freq_hz):
+        whole("freq_hz", freq_hz, 1)
         f = min(max(freq_hz, self.min_hz), self.max_hz)
         below, above = [], []
         for k in range(self.reach + 1):

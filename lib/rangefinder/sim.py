@@ -25,11 +25,14 @@ class Rng:
 
     def uniform(self, lo, hi):
         # An int in [lo, hi]; the modulo bias is below 2**-32 * (hi - lo), far under any jitter.
+        whole("lo", lo)
+        whole("hi", hi, lo)
         return lo + self.next() % (hi - lo + 1)
 
     def gauss(self, sigma):
         # An int of about normal law, mean 0, standard deviation sigma: the sum of 12 uniforms
         # (Irwin-Hall) in units of 2**-16, so variance 1, scaled. Tails stop at 6 sigma.
+        whole("sigma", sigma, 0)
         s = 0
         for _ in range(12):
             s += self.next() >> 16
@@ -74,8 +77,7 @@ class Target:
         self.readings = 0
 
     def count(self, freq_hz):
-        if freq_hz <= 0:
-            raise ValueError("freq_hz must be > 0, got %r" % (freq_hz,))
+        whole("freq_hz", freq_hz, 1)
         return max(0, self.stop_time() * freq_hz // (_PS * self.speed_mm_s))
 
     def stop_time(self):
@@ -93,8 +95,7 @@ class Target:
         return 2 * self.distance_um * 1_000_000_000 + extra_ps * self.speed_mm_s
 
     def phase(self, freq_hz):
-        if freq_hz <= 0:
-            raise ValueError("freq_hz must be > 0, got %r" % (freq_hz,))
+        whole("freq_hz", freq_hz, 1)
         self.readings += 1
         p = self._time(self.delay_ps) * freq_hz * TURN // (_PS * self.speed_mm_s)
         p += self.offset_mdeg
