@@ -6,7 +6,7 @@
 import gc
 import time
 
-from rangefinder import grids, pulse, vernier
+from rangefinder import grids, multifreq, pulse, vernier
 
 C = pulse.SPEED_MM_S
 
@@ -59,6 +59,11 @@ def set_step(grid):
     return step
 
 
+def joint():
+    pts = [(1_800_000_000, 297_403), (1_825_000_000, 13_412), (1_900_000_000, 95_000)]
+    return multifreq.resolve_many(pts, u_phase_mdeg=820)
+
+
 def resolve():
     return vernier.resolve(297_403, 13_412, 1_800_000_000, 25_000_000, u_phase_mdeg=870)
 
@@ -105,6 +110,8 @@ def main():
         "bisection_us": per_call_us(bisection, 200),
         "float_bisection_us": per_call_us(float_bisection, 200),
         "resolve_us": per_call_us(resolve, 500),
+        "heap_joint_bytes": heap_of(joint),
+        "joint_us": per_call_us(joint, 20),
         "heap_set_step_bytes": heap_of(set_step(PIO_SET)),
         "set_step_us": per_call_us(set_step(PIO_SET), 100),
         "near_step_us": per_call_us(set_step(NearOnly(PIO_SET)), 100),

@@ -18,7 +18,18 @@ sys.path[:0] = [os.path.join(ROOT, "lib"), os.path.join(ROOT, "tools")]
 
 from sizes import sizes  # noqa: E402
 
-from rangefinder import grids, jitter, plan, pulse, ranges, si5351, sim, sweep, vernier  # noqa: E402
+from rangefinder import (  # noqa: E402
+    grids,
+    jitter,
+    multifreq,
+    plan,
+    pulse,
+    ranges,
+    si5351,
+    sim,
+    sweep,
+    vernier,
+)
 
 F0, SIGMA = 50_000_000, 10_000
 K_UM = 500 * pulse.SPEED_MM_S  # um per second of round trip
@@ -206,6 +217,24 @@ def jitter_table(targets=200, shots=200):
     return {"targets": targets, "shots": shots, "rows": rows}
 
 
+def multifreq_table():
+    # The issue's table, rerun: resolve_many against the brute-force ML and the least squares on
+    # the true integers (host_tests/test_multifreq_montecarlo.py, the same seeds).
+    sys.path.insert(0, os.path.join(ROOT, "host_tests"))
+    import test_multifreq_montecarlo as mc
+
+    rows = []
+    for freqs, u_deg, d_top, count in mc.ROWS:
+        r = mc.monte_carlo(freqs, u_deg, d_top, count)
+        pts = [(f, 0) for f in freqs]
+        rows.append({"freqs_hz": freqs, "u_deg": u_deg, "d_top_um": d_top, "count": count,
+                     "candidates": multifreq.resolve_many(pts).candidates,
+                     "rms_over_ls": math.sqrt(r["sq"] / r["ls_sq"]) if r["ls_sq"] else 1.0,
+                     **{k: r[k] for k in ("gross", "ml_gross", "false_alarms",
+                                          "unflagged_gross")}})  # fmt: skip
+    return rows
+
+
 def float32_vernier(trials=20_000, seed=1):
     # The papers' formulas in float32 (a board's floats) against the integer resolve: both get
     # the same exact phases (1 mdeg) of a target, f up to 2 GHz, D up to 100 m, the step df
@@ -263,7 +292,7 @@ def microbit_heap():
 
 def main():
     out = {"shots": shots_table(), "sets": sets_table(), "jitter": jitter_table(),
-           "float32": float32_vernier()}  # fmt: skip
+           "multifreq": multifreq_table(), "float32": float32_vernier()}  # fmt: skip
     out["unix"] = micropython_figures([os.path.join(ROOT, ".venv", "bin", "micropython")])
     os.makedirs(os.path.join(ROOT, "build", "vectors"), exist_ok=True)  # run.mjs copies it in
     wasm_runner = os.path.join(ROOT, "wasm", "run.mjs")
@@ -329,6 +358,22 @@ def report(out):
             r["jitter"], r["jitter_ps"], r["method"], 100 * r["bounds_cover"],
             100 * r["u2_cover"], r["rms_um"] / 1000, r["shots"],
             "%.2f mm" % (r["cramer_rao_um"] / 1000) if r["jitter_ps"] else "-"))  # fmt: skip
+    print(
+        "\nThree or more frequencies, joint integers by maximum likelihood (resolve_many), on"
+        " noisy phases (sim.Target), targets from 0 to the range: gross errors (beyond half the"
+        " finest wavelength), the brute-force ML oracle's, good readings flagged, gross errors"
+        " not flagged, RMS over the least squares on the true integers, candidates per resolve:"
+    )
+    print("| frequencies | u_phi | readings | gross | brute-force ML gross | false alarms |"
+          " unflagged gross | RMS / LS RMS | candidates |")  # fmt: skip
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for r in out["multifreq"]:
+        fmt = "| %s GHz, to %.0f m | %.2f deg | %d | " + "%.2f %% | " * 4 + "%.2f | %d |"
+        print(fmt
+              % (", ".join("%g" % (f / 1e9) for f in r["freqs_hz"]), r["d_top_um"] / 1e6,
+                 r["u_deg"], r["count"], 100 * r["gross"], 100 * r["ml_gross"],
+                 100 * r["false_alarms"], 100 * r["unflagged_gross"], r["rms_over_ls"],
+                 r["candidates"]))  # fmt: skip
     f = out["float32"]
     print("\nVernier N over %d random set-ups (f <= 2 GHz, D <= 100 m, df 1 kHz .. 30 MHz, exact "
           "1-mdeg phases): a float32 transcription got N wrong %d times, %d of them where the "
@@ -350,6 +395,8 @@ def report(out):
               m["heap_bisection_bytes"], m["bisection_us"], m["float_bisection_us"],
               m["bisection_us"] / m["float_bisection_us"], m["resolve_us"], m["float_resolve_us"],
               m["resolve_us"] / m["float_resolve_us"]))  # fmt: skip
+        print("  one resolve_many of 1.8, 1.825, 1.9 GHz: heap %d B, %.1f us"
+              % (m["heap_joint_bytes"], m["joint_us"]))  # fmt: skip
         print("  one step on the Pico PIO board's whole set (RP2040): heap %d B, %.1f us"
               " (near() alone: %.1f us)" % (m["heap_set_step_bytes"], m["set_step_us"],
                                             m["near_step_us"]))  # fmt: skip

@@ -72,11 +72,10 @@ def ladder_case(case):
     r = multifreq.resolve_many(
         [(f, vernier.phase(d_um, f)) for f in freqs], window=window, u_phase_mdeg=u_mdeg
     )
-    return r, "%s %d %s" % (
-        r.status,
-        r.distance_um,
-        " ".join("%d:%d:%d" % (lv.freq_hz, lv.n, lv.margin) for lv in r.levels),
-    )
+    return r, "%s %d %d %d %d %s" % (
+        r.status, r.distance_um, r.u_um, r.margin, r.candidates,
+        " ".join("%d:%d:%d" % (f, r.ns[f], res) for f, res in r.residuals_mdeg),
+    )  # fmt: skip
 
 
 def jitter_case(case):
