@@ -13,7 +13,8 @@
 # Status (vernier's words): OK; AMBIGUOUS when the runner-up's cost is within GAP_MU2 of the
 # best's (margin: that gap in thousandths of u^2); OUT_OF_WINDOW when even the best leaves more
 # than FIT_U2 u^2 (no lattice point fits: a target beyond the window, or noisier than stated).
-# Integer math: phases in millidegrees (TURN per turn), costs scaled by f_K^2.
+# Integer math: phases in millidegrees (TURN per turn), costs scaled by (f_K / g)^2, g the
+# frequencies' greatest common divisor.
 
 from .intmath import isqrt
 from .vernier import AMBIGUOUS, OK, OUT_OF_WINDOW, SPEED_MM_S, TURN, _check
@@ -55,6 +56,12 @@ def _smallest_level(freqs):
     return min(freqs + [b - a for a in freqs for b in freqs if b > a])
 
 
+def _gcd(a, b):
+    while b:
+        a, b = b, a % b
+    return a
+
+
 def _cost(points, f_k, x):
     # Sum of the squared wrapped residuals, scaled by f_k^2, for the finest phase x/TURN turns
     # past whole turns (x = m TURN + p_K): each predicted phase is x f_i / f_K.
@@ -87,19 +94,25 @@ def resolve_many(points, speed_mm_s=SPEED_MM_S, window=0, u_phase_mdeg=0):
         raise ValueError("points: resolve_many would look at %d candidates (f_max over the"
                          " smallest difference) > %d: choose frequencies further apart"
                          % (hi - lo, MAX_CANDIDATES))  # fmt: skip
+    # The predicted phases x f_i / f_K do not change when every f is divided by their common
+    # divisor: smaller numbers in the loop (small ints on 32-bit ports, less heap).
+    g = 0
+    for f in freqs:
+        g = _gcd(g, f)
+    reduced = [(f // g, p) for f, p in pts]
     best = second = None
     for m in range(lo, hi + 1):
         x = m * TURN + p_k
         if not window * f_k * TURN <= x * s < (window + 1) * f_k * TURN:
             continue
-        c = _cost(pts, f_k, x)
+        c = _cost(reduced, f_k // g, x)
         if best is None or c < best[0]:
             best, second = (c, x), best
         elif second is None or c < second[0]:
             second = (c, x)
     out = Joint()
     out.candidates = hi - lo + 1
-    scale = f_k * f_k * u * u  # costs in units of u^2
+    scale = (f_k // g) ** 2 * u * u  # costs in units of u^2 (they are scaled by (f_K / g)^2)
     x = best[1]
     # The integers: N_i = round(x f_i / f_K - p_i) in turns; then D by least squares (eq. 3).
     out.ns = {}
