@@ -25,7 +25,7 @@ BUDGETS = {
     "rangefinder/grids.py": 2752,  # 989; 2273 with the whole-set search and Divided (raised then)
     "rangefinder/gum.py": 3712,  # 3063
     "rangefinder/jitter.py": 5376,  # 4447 with the dither and the jitter sweep
-    "rangefinder/multifreq.py": 2048,  # 1683
+    "rangefinder/multifreq.py": 2560,  # 1683; 2084 as the joint ML search (raised then)
     "rangefinder/phasecal.py": 768,  # 421; 603 with its checks (raised then)
     "rangefinder/plan.py": 1344,  # 1069
     "rangefinder/pulse.py": 2176,  # 1776
