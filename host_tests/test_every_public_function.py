@@ -56,7 +56,7 @@ SIGNED = ("x_fs", "offset_mdeg")  # signed by nature: a time from an edge, a pha
 FLOATS = ("gum", "air")  # analysis: floats are fine there (DESIGN), finite ones
 SKIP = {  # not for callers' numbers: protocol objects, or pure helpers named for their job
     "calstore.Files", "calstore.save", "calstore.load", "device.Failed", "device.Rangefinder",
-    "gum.Contribution", "gum.Budget", "gum.Plan", "multifreq.Level", "multifreq.Ladder",
+    "gum.Contribution", "gum.Budget", "gum.Plan", "gum.FrequencyPlan", "multifreq.Joint",
     "pulse.Result", "jitter.Result", "vernier.Resolved", "si5351.Si5351", "pulse.positive",
     "sim.PulsePort", "sim.PhasePort", "device_async", "check",
     "pulse.count",  # the documented hot path of the micro:bit stepper: sim.Target checks for it

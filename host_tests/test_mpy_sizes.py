@@ -23,7 +23,7 @@ BUDGETS = {
     "rangefinder/device.py": 7168,
     "rangefinder/device_async.py": 512,  # 385
     "rangefinder/grids.py": 2752,  # 989; 2273 with the whole-set search and Divided (raised then)
-    "rangefinder/gum.py": 3712,  # 3063
+    "rangefinder/gum.py": 5632,  # 3063; 4812 with the frequency planner (raised then)
     "rangefinder/jitter.py": 5376,  # 4447 with the dither and the jitter sweep
     "rangefinder/multifreq.py": 2560,  # 1683; 2084 as the joint ML search (raised then)
     "rangefinder/phasecal.py": 768,  # 421; 603 with its checks (raised then)

@@ -101,3 +101,28 @@ def test_the_rms_is_the_least_squares_rms(results):
 def test_three_frequencies_beat_the_ladder_they_replaced(results):
     # The ladder erred 0.15-0.27 % at 0.82 deg and 0.23 % at 1.8 deg (the table).
     assert results[0]["gross"] == 0 and results[2]["gross"] == 0
+
+
+def test_the_predicted_gross_error_rate_matches_the_monte_carlo(results):
+    from rangefinder import gum
+
+    for (freqs, u_deg, _, _), r in zip(ROWS, results):
+        predicted = gum.gross_error_rate(freqs, u_deg)
+        assert 0.5 * r["gross"] - 0.002 <= predicted <= 2 * r["gross"] + 0.002, (freqs, r)
+
+
+def test_a_planned_third_frequency_on_the_si5351_grid_is_checked_by_the_monte_carlo():
+    from rangefinder import gum, si5351
+
+    grid = si5351.Grid()
+    two = gum.plan_frequencies(5_000_000, 2.5, 20_000, grid, count=2)
+    three = gum.plan_frequencies(5_000_000, 2.5, 20_000, grid, count=3)
+    assert three.U_D_um < two.U_D_um and three.gross_rate <= two.gross_rate
+    for p in (two, three):
+        assert all(f in grid.near(f) for f in p.freqs_hz)  # exact Si5351 frequencies
+        s = min(b - a for a in p.freqs_hz for b in p.freqs_hz if b > a)
+        assert 500 * pulse.SPEED_MM_S // s >= 5_000_000  # the window covers the range
+        mc = monte_carlo(p.freqs_hz, 2.5, 5_000_000, 1500, seed=11)
+        assert mc["gross"] <= 2 * p.gross_rate + 0.002, (p, mc)
+        assert p.gross_rate <= 2 * mc["gross"] + 0.002, (p, mc)
+    assert three.feasible

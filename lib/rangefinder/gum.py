@@ -10,6 +10,8 @@
 # sum of squares of the contributions, the inputs being uncorrelated), the coverage factor k and
 # the expanded uncertainty U = k * u_c. Phases are in degrees, frequencies in Hz, distances in um.
 
+import math
+
 from .check import one_of, real
 from .vernier import SPEED_MM_S
 
@@ -253,7 +255,7 @@ def plan(
         p.reason = (
             "%s allows f <= %d Hz (f/df <= %d, df = %d Hz for a %d um range), where U_D = %.0f um"
             " > %g um wanted: ask for less, a shorter range, or a third frequency"
-            " (multifreq.resolve_many)"
+            " (gum.plan_frequencies, multifreq.resolve_many)"
             % (limit, q_n * df, q_n, df, range_um, u_d(q_n), target_U_um)
         )
         return p
@@ -270,3 +272,99 @@ def plan(
     p.U_D_um = u_d(hi)
     p.U_N = u_n_at(hi)
     return p
+
+
+def _q(x):
+    # The normal tail Q(x) = P(Z > x).
+    return 0.5 * math.erfc(x / 2**0.5)
+
+
+def gross_error_rate(freqs_hz, u_phase_deg, window_candidates=None):
+    # The predicted rate at which multifreq.resolve_many picks a wrong integer (a gross error) for
+    # phases of standard uncertainty u_phase_deg: the union bound over every wrong candidate
+    # m0 + delta of the pairwise error probability. With a_i = delta f_i / f_K wrapped to half a
+    # turn, the wrong one wins when sum a_i r_i > sum a_i^2 / 2, r_i = n_i - n_K f_i / f_K
+    # the residuals at the truth (noise n), so P = Q(sum a_i^2 / (2 sigma sqrt(sum a_i^2 +
+    # (sum a_i f_i / f_K)^2))), for a target anywhere in the window.
+    freqs = sorted(freqs_hz)
+    if len(freqs) < 2:
+        raise ValueError("freqs_hz must hold at least two frequencies, got %r" % (freqs_hz,))
+    for f in freqs:
+        _positive("freqs_hz", f)
+    _positive("u_phase_deg", u_phase_deg)
+    if window_candidates is not None:
+        real("window_candidates", window_candidates, 1, 10**7)
+    f_k = freqs[-1]
+    s = min(freqs + [b - a for a in freqs for b in freqs if b > a])
+    # The window holds f_K / s values of the finest integer; a target uniform in it has a wrong
+    # candidate delta away inside it with probability 1 - |delta| / (f_K / s).
+    span = window_candidates or f_k / s
+    sigma = u_phase_deg / 360.0
+    total = 0.0
+    for delta in range(1, int(span) + 1):
+        inside = 1.0 - delta / span
+        a = [((delta * f / f_k + 0.5) % 1.0) - 0.5 for f in freqs[:-1]]
+        aa = sum(x * x for x in a)
+        cross = sum(x * f / f_k for x, f in zip(a, freqs[:-1]))
+        if aa > 0 and inside > 0:
+            total += 2 * inside * _q(aa / (2 * sigma * (aa + cross * cross) ** 0.5))  # +- delta
+    return min(total, 1.0)
+
+
+class FrequencyPlan:
+    def __repr__(self):
+        return "<plan %s: %s Hz, U_D %.0f um, gross errors %.2g>" % (
+            "ok" if self.feasible else "not met",
+            self.freqs_hz,
+            self.U_D_um,
+            self.gross_rate,
+        )
+
+
+def plan_frequencies(range_um, u_phase_deg, target_U_um, grid, count=3, k=2.0,
+                     speed_mm_s=SPEED_MM_S, max_gross_rate=1e-3):  # fmt: skip
+    # Two, three or four frequencies of `grid` (anything with near(freq_hz), as si5351.Grid) for
+    # multifreq.resolve_many over range_um: the top of the grid for the finest (U_D of the least
+    # squares over all phases falls with sqrt(sum f^2)), the next a step below it whose synthetic
+    # wavelength covers the range (eq. 10), and the others chosen from a geometric set of steps
+    # in between so that the predicted gross-error rate (gross_error_rate) is smallest. feasible:
+    # U_D <= target_U_um and the rate <= max_gross_rate.
+    _positive("range_um", range_um)
+    _positive("u_phase_deg", u_phase_deg)
+    _positive("target_U_um", target_U_um)
+    _common(k, speed_mm_s)
+    one_of("count", count, (2, 3, 4))
+    real("max_gross_rate", max_gross_rate, 0, 1)
+    top = getattr(grid, "top_hz", None) or getattr(grid, "max_hz", None)
+    if top is None:
+        top = grid.freqs_hz[-1]
+    f_k = grid.near(top)[-1]
+    step = 500.0 * speed_mm_s / (range_um * 1.02)  # a little beyond the range
+    freqs = [f_k, _on_grid(grid, f_k - step, f_k)]
+    if freqs[1] is None:
+        raise ValueError("the grid has no frequency a step of %.0f Hz below %d Hz" % (step, f_k))
+    for _ in range(count - 2):
+        best = None
+        for i in range(1, 40):
+            s_i = step * (f_k / 4.0 / step) ** (i / 40.0)
+            f = _on_grid(grid, f_k - s_i, f_k)
+            if f is None or f in freqs:
+                continue
+            rate = gross_error_rate(freqs + [f], u_phase_deg)
+            if best is None or rate < best[0]:
+                best = (rate, f)
+        if best is None:
+            break
+        freqs.append(best[1])
+    p = FrequencyPlan()
+    p.freqs_hz = sorted(freqs)
+    sum_f2 = sum(f * f for f in freqs)
+    p.U_D_um = k * 500.0 * speed_mm_s * u_phase_deg / (360.0 * sum_f2**0.5)
+    p.gross_rate = gross_error_rate(freqs, u_phase_deg)
+    p.feasible = p.U_D_um <= target_U_um and p.gross_rate <= max_gross_rate
+    return p
+
+
+def _on_grid(grid, freq, below_hz):
+    near = [f for f in grid.near(max(1, int(freq))) if f < below_hz]
+    return min(near, key=lambda f: abs(f - freq)) if near else None
