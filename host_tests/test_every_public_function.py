@@ -56,6 +56,7 @@ SIGNED = ("x_fs", "offset_mdeg")  # signed by nature: a time from an edge, a pha
 FLOATS = ("gum", "air")  # analysis: floats are fine there (DESIGN), finite ones
 SKIP = {  # not for callers' numbers: protocol objects, or pure helpers named for their job
     "calstore.Files", "calstore.save", "calstore.load", "device.Failed", "device.Rangefinder",
+    "device.Shot",
     "gum.Contribution", "gum.Budget", "gum.Plan", "gum.FrequencyPlan", "multifreq.Joint",
     "pulse.Result", "jitter.Result", "vernier.Resolved", "si5351.Si5351", "pulse.positive",
     "sim.PulsePort", "sim.PhasePort", "device_async", "check",

@@ -66,7 +66,8 @@ def test_no_echo_is_a_status_not_a_distance():
     port = sim.PulsePort(sim.Target(7_500_000), echo=False)
     r = device.Rangefinder(port).measure(F0, SIGMA)
     assert r.status == device.STATUS_NO_ECHO
-    assert r.distance_um is None and r.lo_um is None
+    assert not r and "no_echo" in repr(r)
+    raises(ValueError, "failed, status no_echo", getattr, r, "distance_um")
 
 
 def test_no_echo_can_raise_timeout_error():
@@ -291,3 +292,26 @@ def test_a_board_without_jitter_calibrates_to_none():
     rf = rf_for(sim.Target(1_000_000, delay_ps=2000))
     rf.calibrate(1_000_000, F0, SIGMA, average=1)
     assert rf.jitter_ps == 0
+
+
+def test_the_repl_needs_no_physics():
+    rf = rf_for(sim.Target(1_234_567))
+    r = rf.measure()  # 50 MHz, 1 cm: the defaults
+    assert r and r.lo_um <= 1_234_567 <= r.hi_um and r.width_um <= 10_000
+    assert abs(rf.distance_mm() - 1235) <= 10
+
+
+def test_a_shot_on_its_own_reads_as_it_says():
+    rf = rf_for(sim.Target(7_500_000))
+    rf.start(F0)
+    while not rf.ready():
+        pass
+    shot = rf.result()
+    count, actual = shot
+    assert (count, actual) == (pulse.count(7_500_000, F0), F0) and shot.echo
+    assert repr(shot) == "<shot at %d Hz: %d>" % (F0, count)
+
+
+def test_distance_mm_raises_when_no_echo_comes():
+    port = sim.PulsePort(sim.Target(7_500_000), echo=False)
+    raises(device.TimeoutError, "no echo", device.Rangefinder(port).distance_mm)

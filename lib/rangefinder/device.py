@@ -62,16 +62,48 @@ except AttributeError:
 
 
 class Failed:
-    # A measurement that did not get as far as a distance: no bounds, never a number.
+    # A measurement that did not get as far as a distance: no bounds, never a number. It is
+    # false, and reading a distance from it is an error that says why.
     def __init__(self, method, status, shots):
         self.method = method
         self.status = status
         self.shots = shots
         self.steps = max(0, len(shots) - 1)
-        self.lo_um = self.hi_um = self.distance_um = self.width_um = None
+
+    def __bool__(self):
+        return False
+
+    def __getattr__(self, name):
+        if name in ("lo_um", "hi_um", "distance_um", "width_um", "u_um"):
+            raise ValueError("no %s: the %s measurement failed, status %s"
+                             % (name, self.method, self.status))  # fmt: skip
+        raise AttributeError(name)
 
     def __repr__(self):
-        return "<%s %s after %d shots>" % (self.method, self.status, len(self.shots))
+        return "<%s %s after %d shots: no distance>" % (self.method, self.status, len(self.shots))
+
+
+class Shot:
+    # One shot's reading (a count, or a phase in mdeg; NO_ECHO when nothing came back) and the
+    # frequency really made. It unpacks and compares as (reading, actual_hz).
+    def __init__(self, reading, actual_hz):
+        self.reading = reading
+        self.actual_hz = actual_hz
+        self.echo = reading != NO_ECHO
+
+    def __iter__(self):
+        return iter((self.reading, self.actual_hz))
+
+    def __getitem__(self, i):
+        return (self.reading, self.actual_hz)[i]
+
+    def __eq__(self, other):
+        return tuple(self) == tuple(other)
+
+    def __repr__(self):
+        if not self.echo:
+            return "<shot at %d Hz: no echo>" % self.actual_hz
+        return "<shot at %d Hz: %d>" % (self.actual_hz, self.reading)
 
 
 def median(values):
@@ -97,7 +129,8 @@ class Rangefinder:
     speed_mm_s = pulse.SPEED_MM_S  # the wave's speed; set it for sound or another medium
 
     def __init__(self, pulse_port=None, phase_port=None, timeout_ms=200, calibration_file=None,
-                 ticks_ms=None, ticks_diff=None, sleep_ms=None, files=None):  # fmt: skip
+                 ticks_ms=None, ticks_diff=None, sleep_ms=None, files=None, f0_hz=None,
+                 sigma_um=10_000):  # fmt: skip
         if pulse_port is None and phase_port is None:
             raise ValueError("need a pulse_port or a phase_port")
         whole("timeout_ms", timeout_ms, 1, 60_000)  # a shot comes back in microseconds
@@ -112,6 +145,11 @@ class Rangefinder:
         self.timeout_ms = timeout_ms
         self.calibration_file = calibration_file
         self.files = files  # what the calibration is written through (calstore.Files)
+        # What measure() and distance_mm() use when not told: the first clock (the port's top, or
+        # 50 MHz for every whole Hz) and sigma.
+        top = grids.top_hz(pulse_port.grid) if pulse_port is not None else None
+        self.f0_hz = whole("f0_hz", f0_hz or min(top or 50_000_000, 100_000_000), 1)
+        self.sigma_um = whole("sigma_um", sigma_um, 1)
         self.uncalibrated = False  # True when a saved calibration was lost: measure refuses
         self.ticks_ms = ticks_ms or _ticks_ms
         self.ticks_diff = ticks_diff or _ticks_diff
@@ -156,7 +194,7 @@ class Rangefinder:
         self._pending = None
         if not self._measuring:
             _idle(port)
-        return reading, actual_hz
+        return Shot(reading, actual_hz)
 
     def _read(self, freq_hz, port, average):
         # Yields while waiting; returns (readings, actual_hz) in self._last.
@@ -227,15 +265,27 @@ class Rangefinder:
             r.u_um = isqrt(r.u_um * r.u_um + u * u) + 1
         self._result = r
 
-    def measure(self, f0_hz, sigma_um=None, method="bisection", gap_hz=None, average=1,
+    def measure(self, f0_hz=None, sigma_um=None, method="bisection", gap_hz=None, average=1,
                 raise_timeout=False, jitter_ps=None, jitter=None, shots=None,
                 raise_uncalibrated=False):  # fmt: skip
         # A pulsed measurement; average: shots per frequency (their median count is fed).
         # jitter_ps, jitter: the stop-time jitter (None: what calibrate measured); shots: the
-        # most shots in all, the rest of them dithered finer than the jitter (jitter.py).
+        # most shots in all, the rest of them dithered finer than the jitter (jitter.py). f0_hz
+        # and sigma_um default to the Rangefinder's (make() sets them for its board).
+        f0_hz = f0_hz or self.f0_hz
+        if sigma_um is None and method == "bisection":
+            sigma_um = self.sigma_um
         for _ in self._pulse(f0_hz, sigma_um, method, gap_hz, average, jitter_ps, jitter, shots):
             self.sleep_ms(0)
         return self._finish(raise_timeout, raise_uncalibrated)
+
+    def distance_mm(self):
+        # The distance in whole millimetres, as a distance sensor gives it; a measurement that
+        # failed raises (TimeoutError for no echo, ValueError otherwise).
+        r = self.measure(raise_timeout=True, raise_uncalibrated=True)
+        if not r:
+            raise ValueError("no distance: status %s" % r.status)
+        return (r.distance_um + 500) // 1000
 
     def _finish(self, raise_timeout, raise_uncalibrated=False):
         r = self._result
