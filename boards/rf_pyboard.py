@@ -21,6 +21,7 @@
 # >>> rf.measure(84_000_000, 500_000)
 
 import pyb
+import stm
 
 from rangefinder import device, grids
 
@@ -60,7 +61,11 @@ class TimerPort:
         if pyb.freq()[0] != sysclk:
             pyb.freq(sysclk)
         psc = div // 2 - 1
-        self.tim.prescaler(psc)
+        if self.tim.prescaler() != psc:
+            self.tim.prescaler(psc)
+            # PSC is preloaded: it counts at the new rate only from an update event, so make one
+            # (TIM2 EGR.UG; RM0090 18.4.6).
+            stm.mem32[stm.TIM2 + stm.TIM_EGR] = 1
         return self.tim.source_freq() // (psc + 1)  # what the timer really counts at
 
     def idle(self):

@@ -105,3 +105,12 @@ def test_sysclk_is_put_back_after_each_measurement():
     rf = rf_pyboard.make(calibration_file=None)
     rf.measure(84_000_000, 10_000)
     assert pyb.freq()[0] == 168_000_000
+
+
+def test_a_new_prescaler_takes_effect_at_once():
+    # PSC is preloaded on STM32: without an update event the timer would count on at the old
+    # rate while the board reported the new one (the fake keeps it pending the same way).
+    port = rf_pyboard.TimerPort()
+    f = 168_000_000 // 2 // 4  # PSC 3 at 168 MHz
+    assert port.set_clock(f) == f
+    assert port.tim._tick_hz() == f

@@ -64,7 +64,7 @@ def test_uniform_bounds_hold_with_the_dither_too():
 
 
 def test_gauss_bounds_cover_at_least_99_percent():
-    # Widened by 4 sigma: 3.2e-5 per shot and side; 200 shots a run.
+    # Widened by 4.5 sigma: 6.8e-6 per shot, either side; 200 shots a run: >= 99.86 %.
     assert inside(dithered(100, "gauss")) >= 0.99
 
 

@@ -28,6 +28,9 @@ def freq(sysclk=None, hclk=None, pclk1=None, pclk2=None, /):
     return None
 
 
+_TIMERS = {}  # id -> the Timer object, for the fake stm registers
+
+
 class Pin:
     IN = 0
     OUT_PP = 1
@@ -60,6 +63,7 @@ class Timer:
                  callback=None, deadtime=0):  # fmt: skip
         if not 1 <= id <= 14:
             raise ValueError("Timer(%d) doesn't exist" % id)
+        _TIMERS[id] = self
         if period is not None and id not in (2, 5) and period > 0xFFFF:
             raise ValueError("period must be between 0 and 65535")
         self.id = id
@@ -79,8 +83,13 @@ class Timer:
             return self.prescaler_
         if not 0 <= value <= 0xFFFF:
             raise ValueError("prescaler must be 0..65535")
-        self.prescaler_ = value
+        self.pending_prescaler = value  # preloaded: the counter takes it at the next update
         return None
+
+    def _update(self):
+        # An update event (EGR.UG, or the counter wrapping): the preloaded PSC takes effect.
+        self.prescaler_ = getattr(self, "pending_prescaler", self.prescaler_)
+        self._count = 0
 
     def _tick_hz(self):
         return Fraction(self.source_freq(), self.prescaler_ + 1)

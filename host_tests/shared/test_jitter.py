@@ -36,10 +36,10 @@ def test_each_shot_is_widened_by_the_uniform_jitter():
     assert r.hi_um == -(-(5 * 1_000_000 // 50 + 100) * C // 2_000_000_000)
 
 
-def test_gauss_widens_by_four_standard_deviations():
+def test_gauss_widens_by_four_and_a_half_standard_deviations():
     b = jitter.Bisection(F0, SIGMA, jitter_ps=100, jitter="gauss")
     b.feed(4)
-    assert jitter.Result(b).lo_um == (80_000 - 400) * C // 2_000_000_000
+    assert jitter.Result(b).lo_um == (80_000 - 450) * C // 2_000_000_000
 
 
 def test_counts_that_contradict_beyond_the_jitter_are_inconsistent():
@@ -77,7 +77,9 @@ def test_the_dither_reaches_the_truth_on_a_board_set():
 
 def test_every_result_has_a_standard_uncertainty():
     plain = drive(pulse.Bisection(F0, 10_000), sim.Target(12_345_678))
-    assert plain.u_um == plain.width_um * 289 // 1000  # rectangular: width / sqrt(12)
+    # Rectangular: width / sqrt(12) = 0.28868 width, rounded up by at most 0.1 %.
+    assert 12 * plain.u_um**2 >= plain.width_um**2
+    assert 1000 * plain.u_um <= 289 * plain.width_um + 1000
     assert run(12_345_678, 300).u_um > 0
 
 

@@ -265,6 +265,15 @@ class Rangefinder:
             r.u_um = isqrt(r.u_um * r.u_um + u * u) + 1
         self._result = r
 
+    def _drive(self, steps):
+        # Run a measurement's generator to its end; on anything else (Ctrl-C, an error) close it,
+        # so that its own finally puts the port's clocks back.
+        try:
+            for _ in steps:
+                self.sleep_ms(0)
+        finally:
+            steps.close()
+
     def measure(self, f0_hz=None, sigma_um=None, method="bisection", gap_hz=None, average=1,
                 raise_timeout=False, jitter_ps=None, jitter=None, shots=None,
                 raise_uncalibrated=False):  # fmt: skip
@@ -275,8 +284,9 @@ class Rangefinder:
         f0_hz = f0_hz or self.f0_hz
         if sigma_um is None and method == "bisection":
             sigma_um = self.sigma_um
-        for _ in self._pulse(f0_hz, sigma_um, method, gap_hz, average, jitter_ps, jitter, shots):
-            self.sleep_ms(0)
+        self._drive(
+            self._pulse(f0_hz, sigma_um, method, gap_hz, average, jitter_ps, jitter, shots)
+        )
         return self._finish(raise_timeout, raise_uncalibrated)
 
     def distance_mm(self):
@@ -332,8 +342,7 @@ class Rangefinder:
         # [(actual_hz, p_mdeg), ...] with the calibration offsets taken off.
         if not freqs_hz:
             raise ValueError("freqs_hz must name at least one frequency")
-        for _ in self._phases(freqs_hz, average):
-            self.sleep_ms(0)
+        self._drive(self._phases(freqs_hz, average))
         return self._finish_phases(raise_timeout)
 
     def _finish_phases(self, raise_timeout):
@@ -366,16 +375,17 @@ class Rangefinder:
         # measurement dithered over `shots`. sigma_um: fine, so the interval is narrow; the
         # board's set may stop it wider (status coarse), which is fine. Saved to
         # calibration_file if there is one.
-        if known_um < 0:
-            raise ValueError("known_um must be >= 0, got %r" % (known_um,))
+        whole("known_um", known_um, 0)
         if f0_hz is None and not freqs_hz:
             raise ValueError("calibrate needs f0_hz (pulse) or freqs_hz (phase), or both")
-        lost, self.uncalibrated = self.uncalibrated, False  # measuring is what calibrating is
+        # Measuring is what calibrating is; a calibration that fails leaves all as it was.
+        kept = (self.uncalibrated, dict(self.offsets), self.jitter_ps, self.jitter)
+        self.uncalibrated = False
         try:
             return self._calibrate(known_um, f0_hz, sigma_um, method, freqs_hz, average, jitter,
                                    shots)  # fmt: skip
         except BaseException:
-            self.uncalibrated = lost
+            self.uncalibrated, self.offsets, self.jitter_ps, self.jitter = kept
             raise
 
     def _calibrate(self, known_um, f0_hz, sigma_um, method, freqs_hz, average, jitter, shots):
@@ -395,6 +405,9 @@ class Rangefinder:
                     if found[0]:
                         r = self.measure(f0_hz, sigma_um, jitter_ps=found[0], jitter=jitter,
                                          shots=shots, raise_timeout=True)  # fmt: skip
+                        if r.status not in (pulse.OK, pulse.COARSE):
+                            raise ValueError("calibration at %d um failed: status %s"
+                                             % (known_um, r.status))  # fmt: skip
             finally:
                 self.offsets = kept
             self.offsets["pulse"] = [r.lo_um - known_um, r.hi_um - known_um,

@@ -20,7 +20,7 @@ def _interval(iv):
     whole("iv[0]", iv[0], 0)
     whole("iv[1]", iv[1], 1)
     whole("iv[2]", iv[2], 1)
-    whole("iv[3]", iv[3], 0)
+    whole("iv[3]", iv[3], 1)
     return iv
 
 

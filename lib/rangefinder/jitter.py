@@ -4,9 +4,9 @@
 #
 # Model: a shot at f counts N = floor((T + e) f), with e the stop-time jitter: uniform in
 # [-J, J] (jitter="uniform") or normal with standard deviation J ("gauss"). The shot then says
-# N/f - W <= T < (N+1)/f + W, with W = J (uniform: always true) or W = GAUSS_K J (gauss: each
-# shot's bound misses with probability 3.2e-5, so the bounds of a run of 200 shots hold at least
-# 99.4 % of the time).
+# N/f - W <= T < (N+1)/f + W, with W = J (uniform: always true) or W = 4.5 J (gauss: each shot
+# misses with probability 2 Q(4.5) = 6.8e-6, on one side or the other, so the bounds of a run of
+# 200 shots hold at least 99.86 % of the time, by the union bound).
 #
 # Dither: once the interval is a few J wide, a clock edge E = j/f is put at the estimate t and
 # the count reaches j (y = 1) with probability F((T - E)/J), F the jitter's distribution. The
@@ -24,7 +24,7 @@ from .pulse import COARSE, INCONSISTENT, OK, SPEED_MM_S, positive
 
 UNIFORM = "uniform"
 GAUSS = "gauss"
-GAUSS_K = 4  # gauss: bounds widened by 4 standard deviations
+GAUSS_HALF_K = 9  # gauss: bounds widened by 9/2 standard deviations (see above)
 _FS = 1_000_000_000_000_000  # femtoseconds per second
 _ONE = 65536  # probabilities and densities are scaled by 2**16
 # The normal distribution Phi(i/8) and density phi(i/8), i = 0..32 (0 to 4 sigma), times 2**16.
@@ -107,8 +107,8 @@ class Result(pulse.Result):
             d = (s.estimate_fs * k + 1_000_000_000_000) // 2_000_000_000_000  # rounded
             self.distance_um = min(max(d, self.lo_um), self.hi_um)
         u_fs = s.u_fs()
-        if u_fs is not None:
-            self.u_um = min(self.u_um, -(-u_fs * k // 2_000_000_000_000))
+        if u_fs is not None:  # the dither's estimate, so its uncertainty
+            self.u_um = -(-u_fs * k // 2_000_000_000_000)
 
 
 class Bisection(pulse.Bisection):
@@ -129,7 +129,7 @@ class Bisection(pulse.Bisection):
         self.jitter = jitter
         self.max_shots = shots
         self.j_fs = 1000 * jitter_ps
-        self.widen_fs = self.j_fs * (GAUSS_K if jitter == GAUSS else 1)
+        self.widen_fs = self.j_fs * GAUSS_HALF_K // 2 if jitter == GAUSS else self.j_fs
         self.estimate_fs = None  # the dither's estimate of T
         self.edges_fs = []  # the edge of every dithered shot
         self._edge = None  # (j, f) of the dithered shot under way
@@ -233,7 +233,7 @@ class Spread:
     # traces F, and the integral of p (1 - p) over the edges is J / 3 (uniform) or J / sqrt(pi)
     # (gauss). The sweep doubles its span until p is 1 at its first edge and 0 at its last, and
     # narrows it around the step where no edge sees both outcomes, down to 2 ps between edges
-    # (then the jitter is 0 to this resolution); 7 sweeps at most. A last sweep spans the step
+    # (then the jitter is 0 to this resolution); 7 sweeps at most, and one more that spans the step
     # alone, for a finer estimate. Where a finite set has no edges that close, jitter_ps is 0
     # and resolution_fs says how far apart the nearest edges that saw both sides were.
     # Sans-I/O, as the steppers: freq_hz, feed(count, actual_hz), done, then jitter_ps.
@@ -298,7 +298,11 @@ class Spread:
     def _settle(self):
         m, n = self.per_edge, self._counts
         edges = [e for e, _ in self._plan_edges]
-        if self.sweeps < 7 and (n[0] < m or n[-1] > 0):  # the sweep missed a side: wider
+        if n[0] < m or n[-1] > 0:  # the sweep missed a side: wider
+            if self.sweeps >= 7:
+                raise ValueError("the sweep found no edge of %s side within %d fs of %d fs: is "
+                                 "the target still?" % ("the near" if n[0] < m else "the far",
+                                                        self.span_fs, self.center_fs))  # fmt: skip
             self.span_fs *= 2
             return self._plan()
         if not [c for c in n if 0 < c < m]:  # one step between two edges
