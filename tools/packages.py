@@ -1,5 +1,7 @@
 """Write the mip package files: package.json (the library) and package-<board>.json (the library
-plus that board file, installed as a top-level module). They sit at the top of the repository
+plus that board file, installed as a top-level module), and manifest.py's version. The version
+lives in one place, lib/rangefinder/__init__.py's __version__; everything else is written from
+it. They sit at the top of the repository
 because mip resolves relative paths against the package file's own location, and "../" does not
 travel through a URL. `python tools/packages.py --check` fails when one is out of date (the tests
 run it).
@@ -13,7 +15,17 @@ import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-VERSION = "0.1.0"
+
+
+def version():
+    with open(os.path.join(ROOT, "lib", "rangefinder", "__init__.py")) as f:
+        for line in f:
+            if line.startswith("__version__"):
+                return line.split("=")[1].strip().strip('"')
+    raise SystemExit("no __version__ in lib/rangefinder/__init__.py")
+
+
+VERSION = version()
 
 
 def library():
@@ -33,10 +45,18 @@ def packages():
     return out
 
 
+def manifest():
+    with open(os.path.join(ROOT, "manifest.py")) as f:
+        lines = f.read().splitlines(True)
+    return "".join('    version="%s",\n' % VERSION if line.strip().startswith("version=") else line
+                   for line in lines)  # fmt: skip
+
+
 def main(argv):
     stale = []
-    for rel, content in packages().items():
-        text = json.dumps(content, indent=2) + "\n"
+    files = {rel: json.dumps(content, indent=2) + "\n" for rel, content in packages().items()}
+    files["manifest.py"] = manifest()
+    for rel, text in files.items():
         path = os.path.join(ROOT, rel)
         current = open(path).read() if os.path.exists(path) else None
         if current != text:
