@@ -132,6 +132,33 @@ def test_asyncio_variant_measures_the_same():
     assert pts == [(F, vernier.phase(7_500_000, F)), (F + DF, vernier.phase(7_500_000, F + DF))]
 
 
+def test_two_measurements_at_once_on_one_rangefinder_are_refused():
+    from rangefinder import device_async
+
+    run = asyncio_run()
+    if run is None:
+        return
+    try:
+        import asyncio
+    except ImportError:
+        import uasyncio as asyncio
+    rf = rf_for(sim.Target(7_500_000))
+
+    async def both():
+        first = asyncio.create_task(device_async.measure(rf, F0, SIGMA))
+        await asyncio.sleep(0)  # the first is under way
+        try:
+            await device_async.measure(rf, F0, SIGMA)
+        except ValueError as e:
+            refused = "one at a time" in str(e)
+        else:
+            refused = False
+        return refused, await first
+
+    refused, r = run(both())
+    assert refused and r.status == pulse.OK  # the first one was not disturbed
+
+
 def test_phase_measurement_resolves_n():
     r = rf_for(sim.Target(3_217_500)).measure_phase(F, DF)
     assert r.status == vernier.OK

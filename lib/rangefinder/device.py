@@ -233,6 +233,7 @@ class Rangefinder:
         if self.uncalibrated:
             self._result = Failed(s.method, STATUS_UNCALIBRATED, [])
             return
+        _one_at_a_time(self)
         self._measuring += 1
         try:
             yield from self._run_stepper(s, port, average)
@@ -313,6 +314,7 @@ class Rangefinder:
         if self.uncalibrated:
             self._result = Failed("phase", STATUS_UNCALIBRATED, [])
             return
+        _one_at_a_time(self)
         self._measuring += 1
         try:
             yield from self._read_phases(freqs_hz, port, average)
@@ -489,6 +491,12 @@ class Rangefinder:
 
 
 _LOST = "the calibration in %s was lost (cut short, no good backup): calibrate() again"
+
+
+def _one_at_a_time(rf):
+    # Two measurements at once on one Rangefinder would feed each other's shots: refused.
+    if rf._measuring:
+        raise ValueError("a measurement is already under way on this Rangefinder: one at a time")
 
 
 def _idle(port):
