@@ -11,7 +11,7 @@ sys.path[:0] = [os.path.join(ROOT, "host_tests", "fakes"), os.path.join(ROOT, "b
 
 import machine  # noqa: E402  (the fake)
 import rf_pico_phase  # noqa: E402
-from si5351_chip import FakeSi5351  # noqa: E402
+from si5351_chip import wire_phase_meter  # noqa: E402
 from world import world  # noqa: E402
 
 from rangefinder import device, vernier  # noqa: E402
@@ -23,12 +23,7 @@ F, DF = 140_000_000, 5_000_000  # D_max = 30 m, Lambda = 1.07 m
 def rf():
     world.reset(7_654_321)
     machine.freq(125_000_000)
-    chip = FakeSi5351()
-    world.i2c_devices = {0x60: chip}
-    world.wiring = {
-        "clock": lambda: int(chip.freq(0)),
-        "if_hz": lambda: chip.freq(0) - chip.freq(1),
-    }
+    wire_phase_meter()
     return rf_pico_phase.make(calibration_file=None)
 
 

@@ -17,7 +17,7 @@ sys.path[:0] = [os.path.join(ROOT, "host_tests", "fakes"), os.path.join(ROOT, "b
 import machine  # noqa: E402  (the fakes)
 import microcontroller  # noqa: E402
 import pyb  # noqa: E402
-from si5351_chip import FakeSi5351  # noqa: E402
+from si5351_chip import FakeSi5351, wire_phase_meter  # noqa: E402
 from world import world  # noqa: E402
 
 from rangefinder import pulse, vernier  # noqa: E402
@@ -81,12 +81,7 @@ def test_the_phase_quick_start_runs_as_written(tmp_path, monkeypatch):
     code = quick_starts()["rf_pico_phase"]
     world.reset(1_000_000)
     machine.freq(125_000_000)
-    chip = FakeSi5351()
-    world.i2c_devices = {0x60: chip}
-    world.wiring = {
-        "clock": lambda: int(chip.freq(0)),
-        "if_hz": lambda: chip.freq(0) - chip.freq(1),
-    }
+    wire_phase_meter()
     monkeypatch.chdir(tmp_path)
     names = {}
     with contextlib.redirect_stdout(io.StringIO()):

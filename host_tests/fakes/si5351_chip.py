@@ -30,3 +30,17 @@ class FakeSi5351:
         ms = 42 + 8 * output
         r_div = 1 << ((self.regs[ms + 2] >> 4) & 7)
         return vco / (self._ratio(ms) * r_div)
+
+
+def wire_phase_meter():
+    # The Pico phase board's wiring in the fake world: an Si5351 at 0x60 whose CLK0 modulates
+    # (the target's phase is taken at its frequency) and CLK0 - CLK1 is the IF.
+    from world import world
+
+    chip = FakeSi5351()
+    world.i2c_devices = {0x60: chip}
+    world.wiring = {
+        "clock": lambda: int(chip.freq(0)),
+        "if_hz": lambda: chip.freq(0) - chip.freq(1),
+    }
+    return chip
