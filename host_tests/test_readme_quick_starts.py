@@ -1,6 +1,6 @@
-"""Every board section of the README: its quick start runs as written against that board's fakes,
-with the board's real effects on (the fakes' delays, the PIO synchroniser), and the result's
-bounds hold the truth. The calibration distance is read from the code itself."""
+"""Every board section of docs/boards.md: its quick start runs as written against that board's
+fakes, with the board's real effects on (the fakes' delays, the PIO synchroniser), and the
+result's bounds hold the truth. The calibration distance is read from the code itself."""
 
 import contextlib
 import io
@@ -24,9 +24,9 @@ from rangefinder import pulse, vernier  # noqa: E402
 
 
 def quick_starts():
-    # {board module: the first python block of its README section}.
-    with open(os.path.join(ROOT, "README.md")) as f:
-        text = f.read()
+    # {board module: the first python block of its section in docs/boards.md}.
+    with open(os.path.join(ROOT, "docs", "boards.md")) as f:
+        text = f.read() + "\n## end\n"
     out = {}
     for m in re.finditer(r"^### [^\n]*\(`(rf_\w+)\.py`\)(.*?)(?=^### |^## )", text, re.S | re.M):
         block = re.search(r"```python\n(.*?)```", m.group(2), re.S)
@@ -70,7 +70,7 @@ def test_the_quick_start_runs_as_written(board, tmp_path, monkeypatch):
     sys.modules.pop(board, None)
     names = {}
     with contextlib.redirect_stdout(io.StringIO()) as out:
-        exec(compile(code, "README: " + board, "exec"), names)
+        exec(compile(code, "docs/boards.md: " + board, "exec"), names)
     r = names["r"]
     assert out.getvalue().startswith("<bisection")
     assert r.status in (pulse.OK, pulse.COARSE)
@@ -85,13 +85,13 @@ def test_the_phase_quick_start_runs_as_written(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     names = {}
     with contextlib.redirect_stdout(io.StringIO()):
-        exec(compile(code, "README: rf_pico_phase", "exec"), names)
+        exec(compile(code, "docs/boards.md: rf_pico_phase", "exec"), names)
     r = names["r"]
     assert r.status == vernier.OK and abs(r.distance_um - 1_000_000) < 5_000
 
 
-def test_the_readme_s_board_table_is_what_tools_boards_prints():
+def test_the_board_table_is_what_tools_boards_prints():
     import boards
 
-    with open(os.path.join(ROOT, "README.md")) as f:
+    with open(os.path.join(ROOT, "docs", "boards.md")) as f:
         assert boards.table() in f.read()

@@ -3,6 +3,8 @@ single-precision float transcription of the Vernier formulas gets N wrong. Print
 writes build/bench.json. Figures that depend on the machine's speed are printed, never tested.
 """
 
+import contextlib
+import io
 import json
 import math
 import os
@@ -303,7 +305,33 @@ def main():
     os.makedirs(os.path.join(ROOT, "build"), exist_ok=True)
     with open(os.path.join(ROOT, "build", "bench.json"), "w") as f:
         json.dump(out, f, indent=1)
-    report(out)
+    text = io.StringIO()
+    with contextlib.redirect_stdout(text):
+        report(out)
+    print(text.getvalue(), end="")
+    with open(os.path.join(ROOT, "docs", "benchmarks.md"), "w") as f:
+        f.write(DOC_HEAD + "\n" + text.getvalue().replace("\n(written to build/bench.json)\n", "")
+                + DOC_TAIL)  # fmt: skip
+
+
+DOC_HEAD = """# Benchmarks
+
+Written by `make bench` (tools/bench.py) on the machine it ran on: times depend on it, the rest
+does not, and a test regenerates the tables that do not and holds this page to them.
+"""
+DOC_TAIL = """
+How to read them. On every board's set the bisection ends at the best the set allows (a shot at
+each of its frequencies, intersected) or at sigma, whichever is wider, in at most one step over
+ceil(log2(W0/W)), W0 the first shot's interval: the ratios of the second table. Where it stops
+wider than sigma (status coarse), the set itself allows no better, as its "best allowed" column
+shows; a target nearer than c / (2 f_max) counts 0 at every clock and stops at that width. The
+column "near() alone" is the stepper as it was before it searched whole sets. Under jitter, the
+third table sets the papers' bisection and the median of n counts beside jitter.Bisection, which
+is told the jitter: only the latter's bounds hold, and its RMS error meets the Cramer-Rao line.
+The fourth table reruns the multi-frequency comparison against a brute-force maximum likelihood.
+The integer code costs heap for its big-int products and runs slower than a float
+transcription; its results are the same on every port, which floats' are not.
+"""
 
 
 def _um(x):

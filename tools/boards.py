@@ -1,7 +1,7 @@
 """What each board file's default set of clocks can do: its highest counting clock, its minimum
 range c / (2 f_max) (nearer, every count is 0), and the width the bisection reaches there with a
 fine sigma, over targets from 1.1 x that range to 50 m (the best the set allows: a shot at every
-frequency, intersected). `python tools/boards.py` prints the table the README shows.
+frequency, intersected). `python tools/boards.py` prints the table docs/boards.md shows.
 """
 
 import os

@@ -118,7 +118,7 @@ def sound_speed_mm_s(t_c=20.0, rh_percent=50.0, p_pa=101325.0, co2_ppm=400.0):
     # (1992). From -40 to 0 degC and from 30 to 60 degC: Cramer at the nearer end of its range,
     # times the ideal-gas ratio c(t) / c(end) of the same humid air. That ratio, held against
     # Cramer across his whole 30 K, errs by up to 2.4e-4 (saturated air), so out there the speed
-    # is good to about 1e-3 (README, Air and sound).
+    # is good to about 1e-3 (docs/methods.md).
     _numbers(t_c=t_c, rh_percent=rh_percent, p_pa=p_pa, co2_ppm=co2_ppm)
     if not -40 <= t_c <= 60:
         raise ValueError("t_c must be in [-40, 60] degC, got %r" % (t_c,))
