@@ -23,3 +23,39 @@ def test_readme_and_docs_sessions_print_what_they_show():
 def test_the_readme_fits_on_one_screen():
     with open(os.path.join(ROOT, "README.md")) as f:
         assert len(f.read().splitlines()) <= 50
+
+
+def produced_messages():
+    # The calls whose messages docs/methods.md quotes under Errors.
+    sys.path.insert(0, os.path.join(ROOT, "lib"))
+    from rangefinder import plan, pulse, sweep
+
+    calls = [
+        lambda: pulse.Bisection(0, 10_000),
+        lambda: sweep.FInc(100_000_000, 0),
+        lambda: plan.resolution_um(50_000_000, float("nan")),
+    ]
+    b = pulse.Bisection(50_000_000, 10_000)
+    b.feed(4)
+    while not b.done:
+        b.feed(4)
+    calls.append(lambda: b.feed(4))
+    out = []
+    for call in calls:
+        try:
+            call()
+        except ValueError as e:
+            out.append(str(e))
+    return out
+
+
+def test_every_error_message_the_docs_quote_is_the_code_s():
+    with open(os.path.join(ROOT, "docs", "methods.md")) as f:
+        text = f.read()
+    section = text[text.index("### Errors") :]
+    section = section[: section.index("\n## ")] if "\n## " in section else section
+    quoted = [q for q in section.split("`")[1::2] if " " in q and "must" in q or "done" in q]
+    produced = produced_messages()
+    assert len(produced) == 4
+    for q in quoted:
+        assert " ".join(q.split()) in produced, q
