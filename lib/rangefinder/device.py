@@ -83,6 +83,15 @@ class Failed:
         return "<%s %s after %d shots: no distance>" % (self.method, self.status, len(self.shots))
 
 
+class _Pending:
+    # The shot under way: its port, the clock it made, when it began, and the reading once in.
+    def __init__(self, port, actual_hz, t0):
+        self.port = port
+        self.actual_hz = actual_hz
+        self.t0 = t0
+        self.reading = None
+
+
 class Shot:
     # One shot's reading (a count, or a phase in mdeg; NO_ECHO when nothing came back) and the
     # frequency really made. It unpacks and compares as (reading, actual_hz).
@@ -172,32 +181,31 @@ class Rangefinder:
         actual_hz = port.set_clock(freq_hz)
         pulse.positive("actual_hz", actual_hz)
         port.fire()
-        self._pending = [port, actual_hz, self.ticks_ms(), None]
+        self._pending = _Pending(port, actual_hz, self.ticks_ms())
         return actual_hz
 
     def ready(self):
         p = self._pending
         if p is None:
             raise ValueError("ready: no shot started")
-        if p[3] is None:
-            p[3] = p[0].poll()
-            if p[3] is None and self.ticks_diff(self.ticks_ms(), p[2]) >= self.timeout_ms:
-                p[3] = NO_ECHO  # the port did not answer in time: no echo, never a hang
-        return p[3] is not None
+        if p.reading is None:
+            p.reading = p.port.poll()
+            if p.reading is None and self.ticks_diff(self.ticks_ms(), p.t0) >= self.timeout_ms:
+                p.reading = NO_ECHO  # the port did not answer in time: no echo, never a hang
+        return p.reading is not None
 
     def result(self):
         # (reading, actual_hz); the reading is NO_ECHO when nothing came back. A shot on its own
         # is a measurement: the port is left idle after it.
         if not self.ready():
             raise ValueError("result: the shot is still under way; poll ready() first")
-        port, actual_hz, _, reading = self._pending
-        self._pending = None
+        p, self._pending = self._pending, None
         if not self._measuring:
-            _idle(port)
-        return Shot(reading, actual_hz)
+            _idle(p.port)
+        return Shot(p.reading, p.actual_hz)
 
     def _read(self, freq_hz, port, average):
-        # Yields while waiting; returns (readings, actual_hz) in self._last.
+        # Yields while waiting; returns (readings, actual_hz), readings None for no echo.
         readings = []
         actual_hz = None
         for _ in range(average):
@@ -206,10 +214,9 @@ class Rangefinder:
                 yield
             reading, _ = self.result()
             if reading == NO_ECHO:
-                self._last = (None, actual_hz)
-                return
+                return None, actual_hz
             readings.append(reading)
-        self._last = (readings, actual_hz)
+        return readings, actual_hz
 
     def _jitter_model(self, method, jitter_ps, jitter, shots, average):
         # (jitter_ps, jitter, shots) for the stepper: what is asked, else what calibrate found
@@ -221,8 +228,24 @@ class Rangefinder:
             jitter = self.jitter if jitter is None else jitter
         return jitter_ps or 0, jitter or "uniform", shots
 
-    def _pulse(self, f0_hz, sigma_um, method, gap_hz, average, jitter_ps=None, jitter=None,
-               shots=None):  # fmt: skip
+    def measure_steps(self, f0_hz=None, sigma_um=None, method="bisection", gap_hz=None, average=1,
+                      raise_timeout=False, jitter_ps=None, jitter=None, shots=None,
+                      raise_uncalibrated=False):  # fmt: skip
+        # measure() as a generator: it yields while a shot is under way and returns the result,
+        # for a caller with its own loop (device_async). Close it if you stop early: the port's
+        # clocks go back then.
+        f0_hz = f0_hz or self.f0_hz
+        if sigma_um is None and method == "bisection":
+            sigma_um = self.sigma_um
+        r = yield from self._pulse(f0_hz, sigma_um, method, gap_hz, average, jitter_ps, jitter,
+                                   shots)  # fmt: skip
+        if raise_timeout and r.status == STATUS_NO_ECHO:
+            raise TimeoutError("no echo within %d ms" % self.timeout_ms)
+        if raise_uncalibrated and r.status == STATUS_UNCALIBRATED:
+            raise ValueError(_LOST % self.calibration_file)
+        return r
+
+    def _pulse(self, f0_hz, sigma_um, method, gap_hz, average, jitter_ps, jitter, shots):
         port = self.pulse_port
         if port is None:
             raise ValueError("this Rangefinder has no pulse_port")
@@ -231,27 +254,23 @@ class Rangefinder:
         model = self._jitter_model(method, jitter_ps, jitter, shots, average)
         s = stepper(f0_hz, sigma_um, method, gap_hz, grid, self.speed_mm_s, *model)
         if self.uncalibrated:
-            self._result = Failed(s.method, STATUS_UNCALIBRATED, [])
-            return
+            return Failed(s.method, STATUS_UNCALIBRATED, [])
         _one_at_a_time(self)
         self._measuring += 1
         try:
-            yield from self._run_stepper(s, port, average)
+            return (yield from self._run_stepper(s, port, average))
         finally:  # also on an error: a board's shared clocks go back as they were
             self._measuring -= 1
             _idle(port)
 
     def _run_stepper(self, s, port, average):
         while not s.done:
-            yield from self._read(s.freq_hz, port, average)
-            readings, actual_hz = self._last
+            readings, actual_hz = yield from self._read(s.freq_hz, port, average)
             if readings is None:
-                self._result = Failed(s.method, STATUS_NO_ECHO, s.shots + [(actual_hz, None)])
-                return
+                return Failed(s.method, STATUS_NO_ECHO, s.shots + [(actual_hz, None)])
             n = median(readings)
             if n >= port.max_count:
-                self._result = Failed(s.method, STATUS_OVERFLOW, s.shots + [(actual_hz, n)])
-                return
+                return Failed(s.method, STATUS_OVERFLOW, s.shots + [(actual_hz, n)])
             s.feed(n, actual_hz)
         r = s.result
         off = self.offsets.get("pulse")
@@ -264,14 +283,17 @@ class Rangefinder:
             r.width_um = r.hi_um - r.lo_um
             r.distance_um = min(max(r.distance_um - mid, r.lo_um), r.hi_um)
             r.u_um = isqrt(r.u_um * r.u_um + u * u) + 1
-        self._result = r
+        return r
 
     def _drive(self, steps):
-        # Run a measurement's generator to its end; on anything else (Ctrl-C, an error) close it,
-        # so that its own finally puts the port's clocks back.
+        # Run a measurement's generator to its end and return what it returns; on anything else
+        # (Ctrl-C, an error) close it, so that its own finally puts the port's clocks back.
         try:
-            for _ in steps:
+            while True:
+                next(steps)
                 self.sleep_ms(0)
+        except StopIteration as e:
+            return e.args[0] if e.args else None
         finally:
             steps.close()
 
@@ -282,13 +304,9 @@ class Rangefinder:
         # jitter_ps, jitter: the stop-time jitter (None: what calibrate measured); shots: the
         # most shots in all, the rest of them dithered finer than the jitter (jitter.py). f0_hz
         # and sigma_um default to the Rangefinder's (make() sets them for its board).
-        f0_hz = f0_hz or self.f0_hz
-        if sigma_um is None and method == "bisection":
-            sigma_um = self.sigma_um
-        self._drive(
-            self._pulse(f0_hz, sigma_um, method, gap_hz, average, jitter_ps, jitter, shots)
-        )
-        return self._finish(raise_timeout, raise_uncalibrated)
+        return self._drive(self.measure_steps(f0_hz, sigma_um, method, gap_hz, average,
+                                              raise_timeout, jitter_ps, jitter, shots,
+                                              raise_uncalibrated))  # fmt: skip
 
     def distance_mm(self):
         # The distance in whole millimetres, as a distance sensor gives it; a measurement that
@@ -298,12 +316,13 @@ class Rangefinder:
             raise ValueError("no distance: status %s" % r.status)
         return (r.distance_um + 500) // 1000
 
-    def _finish(self, raise_timeout, raise_uncalibrated=False):
-        r = self._result
-        if raise_timeout and r.status == STATUS_NO_ECHO:
-            raise TimeoutError("no echo within %d ms" % self.timeout_ms)
-        if raise_uncalibrated and r.status == STATUS_UNCALIBRATED:
-            raise ValueError(_LOST % self.calibration_file)
+    def read_phases_steps(self, freqs_hz, average=1, raise_timeout=False):
+        # read_phases() as a generator (see measure_steps).
+        if not freqs_hz:
+            raise ValueError("freqs_hz must name at least one frequency")
+        r = yield from self._phases(freqs_hz, average)
+        if isinstance(r, Failed) and raise_timeout:
+            raise TimeoutError("no phase reading within %d ms" % self.timeout_ms)
         return r
 
     def _phases(self, freqs_hz, average):
@@ -312,12 +331,11 @@ class Rangefinder:
             raise ValueError("this Rangefinder has no phase_port")
         _check_average(average)
         if self.uncalibrated:
-            self._result = Failed("phase", STATUS_UNCALIBRATED, [])
-            return
+            return Failed("phase", STATUS_UNCALIBRATED, [])
         _one_at_a_time(self)
         self._measuring += 1
         try:
-            yield from self._read_phases(freqs_hz, port, average)
+            return (yield from self._read_phases(freqs_hz, port, average))
         finally:
             self._measuring -= 1
             _idle(port)
@@ -325,11 +343,9 @@ class Rangefinder:
     def _read_phases(self, freqs_hz, port, average):
         points = []
         for f in freqs_hz:
-            yield from self._read(f, port, average)
-            readings, actual_hz = self._last
+            readings, actual_hz = yield from self._read(f, port, average)
             if readings is None:
-                self._result = Failed("phase", STATUS_NO_ECHO, points + [(actual_hz, None)])
-                return
+                return Failed("phase", STATUS_NO_ECHO, points + [(actual_hz, None)])
             p = circular_mean_mdeg(readings)
             off = self.offsets.get("phase:%d" % actual_hz)
             if off is None and any(k.startswith("phase:") for k in self.offsets):
@@ -338,20 +354,11 @@ class Rangefinder:
             if off is not None:
                 p = (p - off) % vernier.TURN
             points.append((actual_hz, p))
-        self._result = points
+        return points
 
     def read_phases(self, freqs_hz, average=1, raise_timeout=False):
         # [(actual_hz, p_mdeg), ...] with the calibration offsets taken off.
-        if not freqs_hz:
-            raise ValueError("freqs_hz must name at least one frequency")
-        self._drive(self._phases(freqs_hz, average))
-        return self._finish_phases(raise_timeout)
-
-    def _finish_phases(self, raise_timeout):
-        r = self._result
-        if isinstance(r, Failed) and raise_timeout:
-            raise TimeoutError("no phase reading within %d ms" % self.timeout_ms)
-        return r
+        return self._drive(self.read_phases_steps(freqs_hz, average, raise_timeout))
 
     def measure_phase(self, f_hz, df_hz, average=1, window=0, u_phase_mdeg=None,
                       raise_timeout=False):  # fmt: skip
@@ -461,9 +468,7 @@ class Rangefinder:
 
     def _sweep(self, sweep):
         while not sweep.done:
-            for _ in self._read(sweep.freq_hz, self.pulse_port, 1):
-                self.sleep_ms(0)
-            readings, actual_hz = self._last
+            readings, actual_hz = self._drive(self._read(sweep.freq_hz, self.pulse_port, 1))
             if readings is None:
                 raise TimeoutError("no echo within %d ms while measuring the jitter"
                                    % self.timeout_ms)  # fmt: skip
