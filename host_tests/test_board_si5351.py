@@ -51,7 +51,7 @@ def test_board_measures_through_the_clock_chip(board):
     assert r.lo_um <= 7_500_000 <= r.hi_um
     assert r.width_um <= 10_000
     for f, _ in r.shots:  # each shot's frequency is what the chip was really making
-        assert si5351.plan(f) is not None
+        assert si5351.settings(f) is not None
 
 
 def test_an_i2c_device_that_does_not_answer_is_a_clear_error(board):

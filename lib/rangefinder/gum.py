@@ -8,7 +8,8 @@
 # Vocabulary of the GUM (JCGM 100:2008): a standard uncertainty u, a sensitivity coefficient
 # (the partial derivative), a contribution |c * u|, the combined standard uncertainty u_c (root
 # sum of squares of the contributions, the inputs being uncorrelated), the coverage factor k and
-# the expanded uncertainty U = k * u_c. Phases are in degrees, frequencies in Hz, distances in um.
+# the expanded uncertainty U = k * u_c. Phases are in degrees, frequencies in Hz, distances in um:
+# the measuring path's u_phase_mdeg is u_phase_deg * 1000, the one conversion between them.
 
 import math
 
@@ -186,7 +187,7 @@ class Plan:
         )
 
 
-def plan(
+def plan_pair(
     range_um,
     u_phase_deg,
     target_U_um,
@@ -272,6 +273,9 @@ def plan(
     p.U_D_um = u_d(hi)
     p.U_N = u_n_at(hi)
     return p
+
+
+plan = plan_pair  # its name before 0.2: deprecated (the module plan and si5351.plan are others)
 
 
 def _q(x):

@@ -22,7 +22,7 @@ def _gcd(a, b):
     return a
 
 
-def plan(freq_hz, xtal_hz=25_000_000):
+def settings(freq_hz, xtal_hz=25_000_000):
     # (a, b, c, d, r) with xtal * (a + b/c) / (d * r) == freq_hz exactly, or None. The crystal:
     # 10..40 MHz (AN619: 25 or 27 MHz crystals, a 10..40 MHz clock on CLKIN).
     whole("xtal_hz", xtal_hz, 10_000_000, 40_000_000)
@@ -46,10 +46,13 @@ def plan(freq_hz, xtal_hz=25_000_000):
     return None
 
 
+plan = settings  # its name before 0.2: deprecated (gum.plan and the module plan are other things)
+
+
 class Grid:
-    # The whole-Hz frequencies plan() can make: near() gives `span` on each side of the one asked
-    # for; split() searches them all for the edge nearest the interval's middle (grids.py). About
-    # three whole-Hz frequencies in four have an exact plan, so neither looks far.
+    # The whole-Hz frequencies settings() can make: near() gives `span` on each side of the one
+    # asked for; split() searches them all for the edge nearest the interval's middle (grids.py).
+    # About three whole-Hz frequencies in four have exact settings, so neither looks far.
     def __init__(self, xtal_hz=25_000_000, min_hz=2_500, max_hz=150_000_000, span=3, reach=2000):
         whole("xtal_hz", xtal_hz, 10_000_000, 40_000_000)
         whole("min_hz", min_hz, 1)
@@ -75,7 +78,7 @@ class Grid:
             for _ in range(self.reach):
                 if not self.min_hz <= g <= self.max_hz:
                     break
-                if plan(g, self.xtal_hz):
+                if settings(g, self.xtal_hz):
                     found.append(g)
                     break
                 g += step
@@ -93,7 +96,7 @@ class Grid:
         for k in range(self.reach + 1):
             for g, side in ((f - k, below), (f + k + 1, above)):
                 if len(side) < self.span and self.min_hz <= g <= self.max_hz:
-                    if plan(g, self.xtal_hz):
+                    if settings(g, self.xtal_hz):
                         side.append(g)
             if len(below) == len(above) == self.span:
                 break
@@ -138,10 +141,10 @@ class Si5351:
     def set_freq(self, output, freq_hz):
         if output not in (0, 1, 2):
             raise ValueError("output must be 0, 1 or 2, got %r" % (output,))
-        settings = plan(freq_hz, self.xtal_hz)
-        if settings is None:
+        made = settings(freq_hz, self.xtal_hz)
+        if made is None:
             raise ValueError("the Si5351 cannot make exactly %d Hz" % freq_hz)
-        a, b, c, d, r = settings
+        a, b, c, d, r = made
         pll = 0 if output == 0 else 1
         self._write(26 + 8 * pll, _params(*encode(a, b, c)))
         ms = bytearray(_params(*encode(d, 0, 1)))

@@ -17,7 +17,7 @@ OK = "ok"
 # integer and it lies within 3 u_D of the window (u from u_phase_mdeg): 0.3 % of good readings
 # miss that. OK: exactly one target of the window fits. It is still a statistical answer: at
 # U_N = 0.5 (k = 2, the paper's limit) the estimate rounds to a wrong N about 4.6 % of the time,
-# a property of the method; plan for U_N well below 0.5 when that matters (gum.plan).
+# a property of the method; plan for U_N well below 0.5 when that matters (gum.plan_pair).
 AMBIGUOUS = "ambiguous"  # two targets fit (near a window's end), or U_N > 1/2 leaves two N
 OUT_OF_WINDOW = "out_of_window"  # none fits: outside the window, or noisier than stated
 
