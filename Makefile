@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 MICROPYTHON := $(VENV)/bin/micropython
 STAMP := $(VENV)/.installed-$(shell cksum < requirements-test.txt | cut -d' ' -f1)
 
-.PHONY: run test lint format sizes bench clean
+.PHONY: run test lint format sizes bench figures clean
 
 $(STAMP): requirements-test.txt
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -48,6 +48,10 @@ sizes: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) tools/bench.py
+
+# the papers' simulation figures, made again by the package: PNG and CSV in build/figures/
+figures: $(STAMP)
+	$(PY) tools/figures.py
 
 clean:
 	rm -rf build $(VENV) $(RUN_VENV)
