@@ -33,8 +33,8 @@ def R(d,f,df,w,u):
  p1=vernier.phase(d,f)
  p2=vernier.phase(d,f+df)
  r=vernier.resolve(p1,p2,f,df,window=w,u_phase_mdeg=u)
- return '%s %d %d %d %d %d %d %d %d'%(r.status,r.n,r.n2,r.distance_um,r.distance2_um,
-  r.combined_um,r.coarse_um,r.margin,p2-p1)
+ return '%s %d %d %d %d %d %d %d %d'%(r.status,r.n,r.n2,r.distance1_um,r.distance2_um,
+  r.distance_um,r.coarse_um,r.margin,p2-p1)
 """
 
 # A grid with split() as grids.Table has it, small enough for the board: of a few frequencies,

@@ -33,8 +33,9 @@ def test_every_module_compiles(tmp_path):
 # written (pulse.py 2885 B, over the aim; vernier.py 1958 B, small enough to compile in what
 # pulse.py leaves); host_tests/test_microbit.py measures the heap on the emulated board. At
 # 2904 B pulse.py no longer ran the board's bisections (a MemoryError): it is 2875 B now.
-# vernier.py grew to 2057 B with the checks of its speed and window (3872 B free with both).
-CORE_BUDGETS = {"pulse.py": 2885, "vernier.py": 2060}
+# vernier.py grew to 2057 B with the checks of its speed and window (3872 B free with both),
+# and to 2072 B with distance_um the best estimate (distance1_um f's alone, combined_um kept).
+CORE_BUDGETS = {"pulse.py": 2885, "vernier.py": 2080}
 
 
 def test_core_modules_fit_the_micro_bit_budget():

@@ -74,7 +74,7 @@ def test_resolve_agrees_with_the_corrected_rule_inside_the_window():
         if window * d_max + 1000 <= d_um < (window + 1) * d_max - 1000:
             r, _ = resolve_case(case)
             assert (r.n, r.n2) == (n, n - dn), case
-            assert r.distance_um == d_rule.__floor__(), case
+            assert r.distance1_um == d_rule.__floor__(), case
 
 
 def test_ladders_find_the_true_distance():

@@ -106,10 +106,10 @@ def resolve(p1_mdeg, p2_mdeg, f_hz, df_hz, speed_mm_s=SPEED_MM_S, window=0, u_ph
     r.n2 = n - dn  # dN = N - N'
     r.margin = (b - 2 * e) * 500 // b  # thousandths of one integer to the rounding boundary
     k = 500 * speed_mm_s
-    r.distance_um = k * (n * TURN + p1_mdeg) // (f_hz * TURN)  # eq. (3) at f
+    r.distance1_um = k * (n * TURN + p1_mdeg) // (f_hz * TURN)  # eq. (3) at f
     r.distance2_um = k * (r.n2 * TURN + p2_mdeg) // (f2 * TURN)  # eq. (3) at f2
     # Least squares over both phases: D = (c/2n)(f(N + phi) + f2(N' + phi')) / (f^2 + f2^2).
     num = f_hz * (n * TURN + p1_mdeg) + f2 * (r.n2 * TURN + p2_mdeg)
-    r.combined_um = k * num // ((f_hz**2 + f2**2) * TURN)
+    r.distance_um = r.combined_um = k * num // ((f_hz**2 + f2**2) * TURN)  # the best estimate
     r.coarse_um = k * (p2_mdeg - p1_mdeg - dn * TURN) // b  # eq. (8)
     return r
