@@ -35,7 +35,7 @@ print(r)
 print("N = %d at f, N' = %d at f'" % (r.n, r.n2))
 print(
     "distance from f %d um, from f' %d um, both %d um"
-    % (r.distance_um, r.distance2_um, r.combined_um)
+    % (r.distance1_um, r.distance2_um, r.distance_um)
 )
 
 # >>> gum.integer_budget(F_HZ, DF_HZ, r.distance_um, 0.1).U   # U_N: well below 0.5

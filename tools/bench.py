@@ -264,7 +264,7 @@ def float32_vernier(trials=20_000, seed=1):
             only_f32 += int_right
         elif int_right:  # eq. (3) in float32 against the integer distance
             d32 = f32(vernier.SPEED_MM_S) / f32(2000) / f32(f) * (f32(n) + phi) * f32(1e6)
-            worst_um = max(worst_um, abs(float(d32) - r.distance_um))
+            worst_um = max(worst_um, abs(float(d32) - r.distance1_um))  # both from f alone
     return {"trials": trials, "wrong_float32": wrong_f32, "wrong_integer": wrong_int,
             "wrong_float32_only": only_f32,
             "worst_float32_distance_error_um": round(worst_um, 1)}  # fmt: skip

@@ -1,6 +1,6 @@
-"""make figures: the simulation figures of Khan & Buttazzo (2017), made again with the package's
-own code, each as a PNG (matplotlib) and the CSV of its data, in build/figures/. The tests check
-the data (host_tests/test_figures.py), never the pixels.
+"""make figures: Fig. 6 (analytic, eq. 15) and the simulation figures 14-20 of Khan & Buttazzo
+(2017), made again with the package's own code, each as a PNG (matplotlib) and the CSV of its
+data, in build/figures/. The tests check the data (host_tests/test_figures.py), never the pixels.
 
     python tools/figures.py [OUT_DIR]
 """
@@ -24,20 +24,12 @@ def counts_at(d_um, f0_hz):
 
 
 def fig6():
-    # tau+ (eq. 15) as a distance against f0 for N0 = 1, 5, 10, 20, with G = 10 MHz.
+    # tau+ (eq. 15), the timing error, shown as the distance it stands for (c tau / 2), against
+    # f0 for N0 = 1, 5, 10, 20, with G = 10 MHz.
     rows = []
     for f0 in range(20 * MHZ, 501 * MHZ, 20 * MHZ):
         rows.append([f0] + [plan.finc_resolution_um(f0, 10 * MHZ, n0) for n0 in (1, 5, 10, 20)])
-    return ("Fig. 6", "Maximum timing error of F-inc against f0, G = 10 MHz (eq. 15)",
-            ["f0_hz", "N0=1 um", "N0=5 um", "N0=10 um", "N0=20 um"], rows)  # fmt: skip
-
-
-def fig8():
-    # tau- (eq. 19) of F-dec against f0 for N0 = 1, 5, 10, 20, with G = 10 MHz.
-    rows = []
-    for f0 in range(40 * MHZ, 501 * MHZ, 20 * MHZ):
-        rows.append([f0] + [plan.fdec_resolution_um(f0, 10 * MHZ, n0) for n0 in (1, 5, 10, 20)])
-    return ("Fig. 8", "Timing resolution of F-dec against f0, G = 10 MHz (eq. 19)",
+    return ("Fig. 6", "F-inc's maximum timing error as a distance against f0, G = 10 MHz (eq. 15)",
             ["f0_hz", "N0=1 um", "N0=5 um", "N0=10 um", "N0=20 um"], rows)  # fmt: skip
 
 
@@ -133,7 +125,7 @@ def fig20():
             ["f0_hz"] + ["sigma=%dmm steps" % (s // 1000) for s in sigmas], rows)  # fmt: skip
 
 
-FIGURES = (fig6, fig8, fig14, fig15, fig16, fig17, fig18, fig19, fig20)
+FIGURES = (fig6, fig14, fig15, fig16, fig17, fig18, fig19, fig20)
 
 
 def write(fig, out_dir):

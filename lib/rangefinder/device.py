@@ -303,7 +303,7 @@ class Rangefinder:
         # A pulsed measurement; average: shots per frequency (their median count is fed).
         # jitter_ps, jitter: the stop-time jitter (None: what calibrate measured); shots: the
         # most shots in all, the rest of them dithered finer than the jitter (jitter.py). f0_hz
-        # and sigma_um default to the Rangefinder's (make() sets them for its board).
+        # and sigma_um default to the Rangefinder's (its port's top clock, 1 cm).
         return self._drive(self.measure_steps(f0_hz, sigma_um, method, gap_hz, average,
                                               raise_timeout, jitter_ps, jitter, shots,
                                               raise_uncalibrated))  # fmt: skip
@@ -321,7 +321,7 @@ class Rangefinder:
         if not freqs_hz:
             raise ValueError("freqs_hz must name at least one frequency")
         r = yield from self._phases(freqs_hz, average)
-        if isinstance(r, Failed) and raise_timeout:
+        if isinstance(r, Failed) and raise_timeout and r.status == STATUS_NO_ECHO:
             raise TimeoutError("no phase reading within %d ms" % self.timeout_ms)
         return r
 

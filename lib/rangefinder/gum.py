@@ -343,7 +343,9 @@ def plan_frequencies(range_um, u_phase_deg, target_U_um, grid, count=3, k=2.0,
     if top is None:
         top = grid.freqs_hz[-1]
     f_k = grid.near(top)[-1]
-    step = 500.0 * speed_mm_s / (range_um * 1.02)  # a little beyond the range
+    # A step whose window reaches a little beyond the range; a range shorter than the finest's own
+    # half-wavelength needs none so coarse: half the top then.
+    step = min(500.0 * speed_mm_s / (range_um * 1.02), f_k / 2)
     freqs = [f_k, _on_grid(grid, f_k - step, f_k)]
     if freqs[1] is None:
         raise ValueError("the grid has no frequency a step of %.0f Hz below %d Hz" % (step, f_k))
