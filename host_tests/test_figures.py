@@ -69,4 +69,22 @@ def test_every_figure_is_written_with_its_source_in_the_title(tmp_path):
     assert len([n for n in names if n.endswith(".csv")]) == len(figures.FIGURES)
     for make in figures.FIGURES:
         label, title, header, rows = make()
-        assert label.startswith("Fig.") and rows and len(rows[0]) == len(header)
+        assert rows and len(rows[0]) == len(header)
+    paper = [make()[0] for make in figures.FIGURES if make()[0].startswith("Fig.")]
+    assert paper == ["Fig. 6"] + ["Fig. %d" % n for n in range(14, 21)]
+
+
+def test_the_whole_set_figure_reaches_the_best_the_set_allows():
+    fig = figures.whole_set()
+    for d, whole, near, best in fig[3]:
+        assert whole <= max(10_000, best) * 1.05 + 2, d
+        assert near >= whole - 2, d  # near() alone never does better
+    assert any(near > 2 * max(10_000, best) for _, _, near, best in fig[3])
+
+
+def test_the_wrong_n_figure_follows_the_prediction_where_it_matters():
+    for u_n, measured, predicted in figures.wrong_n()[3]:
+        if u_n >= 0.3:
+            assert 0.5 * predicted - 0.002 <= measured <= 2 * predicted + 0.003, u_n
+        else:
+            assert measured <= 0.005, u_n  # the window's ends, a few in a thousand

@@ -125,12 +125,59 @@ def fig20():
             ["f0_hz"] + ["sigma=%dmm steps" % (s // 1000) for s in sigmas], rows)  # fmt: skip
 
 
-FIGURES = (fig6, fig14, fig15, fig16, fig17, fig18, fig19, fig20)
+def whole_set():
+    # Beyond the papers: the bisection on the RP2040 PLL's whole-kHz set (divider 2) against the
+    # best that set allows (a shot at every frequency, intersected), and near() alone beside it.
+    sys.path.insert(0, os.path.join(ROOT, "tools"))
+    import bench
+    from rangefinder import grids
+
+    grid = grids.rp2040_pll(divider=2)
+    rows = []
+    for i in range(60):
+        d = int(10 ** (5.69897 + 2 * i / 59))  # 0.5 .. 50 m
+        r, _ = bench.run_on(grid, d)
+        near, _ = bench.run_on(bench.NearOnly(grid), d)
+        rows.append([d, r.width_um, near.width_um, bench.best_width_um(d, grid.freqs_hz)])
+    return ("Whole set", "Bisection on the RP2040 PLL's set (f/2): width reached against the best "
+            "the set allows, 50 MHz, 1 cm", ["distance_um", "whole set um", "near() alone um",
+                                             "best allowed um"], rows)  # fmt: skip
+
+
+def wrong_n():
+    # Beyond the papers: how often the Vernier's N is wrong against U_N = 2 u_N (eq. 12), Monte
+    # Carlo of noisy phases at 1.8 / 1.825 GHz, targets 0 .. 5 m, beside the normal prediction
+    # P(|e| > 1/2) = 2 Q(1 / (2 u_N)).
+    import math
+    import random
+
+    from rangefinder import gum, vernier
+
+    f, df = 1_800_000_000, 25_000_000
+    rows = []
+    for u_mdeg in range(200, 1301, 100):
+        u_n = gum.integer_budget(f, df, 2_500_000, u_mdeg / 1000).u
+        predicted = math.erfc(1 / (2 * u_n) / 2**0.5)
+        rng = random.Random(u_mdeg)
+        wrong = 0
+        trials = 1500
+        for i in range(trials):
+            d = rng.randint(100_000, 5_800_000)
+            t = sim.Target(d, phase_noise_mdeg=u_mdeg, seed=i + 1)
+            r = vernier.resolve(t.phase(f), t.phase(f + df), f, df, u_phase_mdeg=u_mdeg)
+            wrong += r.n != pulse.count(d, f)
+        rows.append([2 * u_n, wrong / trials, predicted])
+    return ("Wrong N", "Wrong integers against U_N (k = 2), 1.8 / 1.825 GHz: Monte Carlo and the "
+            "normal prediction", ["U_N", "wrong (Monte Carlo)", "wrong (predicted)"],
+            rows)  # fmt: skip
+
+
+FIGURES = (fig6, fig14, fig15, fig16, fig17, fig18, fig19, fig20, whole_set, wrong_n)
 
 
 def write(fig, out_dir):
     label, title, header, rows = fig
-    name = label.replace(". ", "").lower()
+    name = label.replace(". ", "").replace(" ", "_").lower()
     with open(os.path.join(out_dir, name + ".csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
@@ -146,7 +193,8 @@ def write(fig, out_dir):
         pts = [(a, r[i]) for a, r in zip(x, rows) if r[i] is not None]
         ax.plot([p[0] for p in pts], [p[1] for p in pts], label=col)
     ax.set_xlabel(header[0])
-    ax.set_title("%s\n(after %s of %s)" % (title, label, PAPER), fontsize=9)
+    source = "after %s of %s" % (label, PAPER) if label.startswith("Fig.") else "beyond the papers"
+    ax.set_title("%s\n(%s)" % (title, source), fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
     fig_.tight_layout()
