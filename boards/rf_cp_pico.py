@@ -105,10 +105,7 @@ class CountioPort(WindowCounter):
                                       first_set_pin=clock_pin)  # fmt: skip
 
     def set_clock(self, freq_hz):
-        near = self.grid.near(freq_hz)
-        if not near:
-            raise ValueError("no whole divider makes anything near %d Hz" % freq_hz)
-        f = min(near, key=lambda g: abs(g - freq_hz))
+        f = grids.nearest(self.grid, freq_hz, "a whole divider")
         set_cpu(self.grid, f)
         self.sm.frequency = 2 * f  # set after the CPU clock: its divider comes from it
         return self.sm.frequency // 2  # read back: what the divider really makes
@@ -156,10 +153,7 @@ class PwmPort(WindowCounter):
                                 variable_frequency=True)  # fmt: skip
 
     def set_clock(self, freq_hz):
-        near = self.grid.near(freq_hz)
-        if not near:
-            raise ValueError("no whole divider makes anything near %d Hz" % freq_hz)
-        f = min(near, key=lambda g: abs(g - freq_hz))
+        f = grids.nearest(self.grid, freq_hz, "a whole divider")
         set_cpu(self.grid, f)
         self.pwm.frequency = f  # set after the CPU clock: TOP comes from it
         return self.pwm.frequency  # read back: what the PWM really makes

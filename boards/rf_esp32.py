@@ -60,10 +60,7 @@ class LedcClock:
         self.pwm = PWM(pin, freq=1_000_000, duty_u16=32768)
 
     def set_near(self, output, grid, freq_hz):
-        near = grid.near(freq_hz)
-        if not near:
-            raise ValueError("LEDC cannot make anything near %d Hz" % freq_hz)
-        self.pwm.freq(min(near, key=lambda f: abs(f - freq_hz)))
+        self.pwm.freq(grids.nearest(grid, freq_hz, "LEDC"))
         return self.pwm.freq()
 
 

@@ -26,7 +26,7 @@ import machine
 import rp2
 from machine import I2C, Pin
 
-from rangefinder import device, vernier
+from rangefinder import device, grids, vernier
 from rangefinder.si5351 import Grid, Si5351
 
 try:  # for type checkers only: rp2.asm_pio binds the PIO DSL's names while it assembles
@@ -71,10 +71,7 @@ class PhasePort:
         self.sm = rp2.StateMachine(sm_id, if_delay, in_base=ref, jmp_pin=rx)
 
     def set_clock(self, freq_hz):
-        near = self.grid.near(freq_hz)
-        if not near:
-            raise ValueError("the Si5351 cannot make anything near %d Hz" % freq_hz)
-        f = min(near, key=lambda g: abs(g - freq_hz))
+        f = grids.nearest(self.grid, freq_hz, "the Si5351")
         want = f - self.if_hz  # the LO below f: the IF keeps the phase's sign
         los = [g for g in self.lo_grid.near(want) if g < f]
         if not los:

@@ -94,10 +94,7 @@ class PioCounterPort:
         self.sm = rp2.StateMachine(sm_id, tof_count, set_base=trigger, jmp_pin=stop)
 
     def set_clock(self, freq_hz):
-        near = self.grid.near(freq_hz)
-        if not near:
-            raise ValueError("no PLL setting near %d Hz" % freq_hz)
-        sys_hz, cycles = self.grid.setting(min(near, key=lambda f: abs(f - freq_hz)))
+        sys_hz, cycles = self.grid.setting(grids.nearest(self.grid, freq_hz, "the PLL"))
         if machine.freq() != sys_hz:
             machine.freq(sys_hz)
         # What the PLL really makes, never what was asked.

@@ -54,10 +54,7 @@ class TimerPort:
         self._stop = self.stop.capture()
 
     def set_clock(self, freq_hz):
-        near = self.grid.near(freq_hz)
-        if not near:
-            raise ValueError("no timer clock near %d Hz" % freq_hz)
-        sysclk, div = self.grid.setting(min(near, key=lambda f: abs(f - freq_hz)))
+        sysclk, div = self.grid.setting(grids.nearest(self.grid, freq_hz, "TIM2"))
         if pyb.freq()[0] != sysclk:
             pyb.freq(sysclk)
         psc = div // 2 - 1

@@ -48,6 +48,7 @@ OBJECTS = {
     "pulse_port": lambda: sim.PulsePort(sim.Target(3_000_000)),
     "count_at": lambda: sim.Target(3_000_000).count,
     "neighbours": lambda: lambda x: [x, x + 1],
+    "what": lambda: "the clock",  # a label for a message
 }
 NON_NEGATIVE = ("_hz", "_um", "_mm_s", "_ps", "_fs", "_ppb", "_ms", "_percent", "_pa", "_ppm")
 WHOLE = ("_hz", "_um", "_mm_s", "_ps", "_fs", "_mdeg", "_ppb", "_ms")

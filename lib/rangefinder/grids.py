@@ -46,6 +46,15 @@ def nearest_edge(iv, min_hz, max_hz, neighbours):
     return (None if best is None else best[0]), max(0, j_hi + 1 - max(1, j_lo))
 
 
+def nearest(grid, freq_hz, what="the clock"):
+    # The frequency of `grid` nearest freq_hz: what a board's set_clock makes. None offered is
+    # an error naming `what` cannot.
+    near = grid.near(freq_hz)
+    if not near:
+        raise ValueError("%s cannot make anything near %d Hz" % (what, freq_hz))
+    return min(near, key=lambda f: abs(f - freq_hz))
+
+
 def top_hz(grid):
     # The highest frequency a grid makes, or None: every whole Hz, or a grid that does not say.
     if grid is None:

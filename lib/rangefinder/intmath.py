@@ -10,3 +10,11 @@ def isqrt(n):
     while y < x:
         x, y = y, (y + n // y) // 2
     return x
+
+
+def _gcd(a, b):
+    # The greatest common divisor of two ints >= 0 (Euclid: a bounded loop). Unchecked: the
+    # Si5351 planner calls it in its inner loop; callers pass ints.
+    while b:
+        a, b = b, a % b
+    return a

@@ -115,16 +115,13 @@ class Bisection(pulse.Bisection):
     # The bisection with the jitter stated: jitter_ps = J, jitter "uniform" or "gauss", shots = the
     # most shots to take in all (None: no limit but the bisection's own, and no dither). With
     # jitter_ps = 0 it is pulse.Bisection, shot for shot.
-    method = "bisection"
 
     def __init__(self, f0_hz, sigma_um, speed_mm_s=SPEED_MM_S, grid=None, jitter_ps=0,
                  jitter=UNIFORM, shots=None):  # fmt: skip
-        if jitter not in (UNIFORM, GAUSS):
-            raise ValueError("jitter must be 'uniform' or 'gauss', got %r" % (jitter,))
-        if not isinstance(jitter_ps, int) or jitter_ps < 0:
-            raise ValueError("jitter_ps must be an int >= 0, got %r" % (jitter_ps,))
+        one_of("jitter", jitter, (UNIFORM, GAUSS))
+        whole("jitter_ps", jitter_ps, 0)
         if shots is not None:
-            positive("shots", shots)
+            whole("shots", shots, 1)
         self.jitter_ps = jitter_ps
         self.jitter = jitter
         self.max_shots = shots
@@ -239,13 +236,11 @@ class Spread:
     # Sans-I/O, as the steppers: freq_hz, feed(count, actual_hz), done, then jitter_ps.
     def __init__(self, center_fs, span_fs, f0_hz, grid=None, jitter=UNIFORM, edges=16,
                  per_edge=16):  # fmt: skip
-        if jitter not in (UNIFORM, GAUSS):
-            raise ValueError("jitter must be 'uniform' or 'gauss', got %r" % (jitter,))
+        one_of("jitter", jitter, (UNIFORM, GAUSS))
         for name, v in (("center_fs", center_fs), ("span_fs", span_fs), ("f0_hz", f0_hz)):
-            positive(name, v)
-        if not isinstance(edges, int) or edges < 3:
-            raise ValueError("edges must be an int >= 3, got %r" % (edges,))
-        positive("per_edge", per_edge)
+            whole(name, v, 1)
+        whole("edges", edges, 3)
+        whole("per_edge", per_edge, 1)
         self.f0_hz, self.grid, self.jitter = f0_hz, grid, jitter
         self.edges, self.per_edge = edges, per_edge
         self.center_fs, self.span_fs = center_fs, span_fs

@@ -16,6 +16,7 @@
 # Integer math: phases in millidegrees (TURN per turn), costs scaled by (f_K / g)^2, g the
 # frequencies' greatest common divisor.
 
+from .intmath import _gcd as gcd
 from .intmath import isqrt
 from .vernier import AMBIGUOUS, OK, OUT_OF_WINDOW, SPEED_MM_S, TURN, _check
 
@@ -56,12 +57,6 @@ def _smallest_level(freqs):
     return min(freqs + [b - a for a in freqs for b in freqs if b > a])
 
 
-def _gcd(a, b):
-    while b:
-        a, b = b, a % b
-    return a
-
-
 def _cost(points, f_k, x):
     # Sum of the squared wrapped residuals, scaled by f_k^2, for the finest phase x/TURN turns
     # past whole turns (x = m TURN + p_K): each predicted phase is x f_i / f_K.
@@ -98,7 +93,7 @@ def resolve_many(points, speed_mm_s=SPEED_MM_S, window=0, u_phase_mdeg=0):
     # divisor: smaller numbers in the loop (small ints on 32-bit ports, less heap).
     g = 0
     for f in freqs:
-        g = _gcd(g, f)
+        g = gcd(g, f)
     reduced = [(f // g, p) for f, p in pts]
     best = second = None
     for m in range(lo, hi + 1):

@@ -10,16 +10,11 @@
 
 from . import grids
 from .check import whole
+from .intmath import _gcd as gcd
 
 _VCO_MIN_HZ = 600_000_000
 _VCO_MAX_HZ = 900_000_000
 _C_MAX = 1_048_575
-
-
-def _gcd(a, b):
-    while b:
-        a, b = b, a % b
-    return a
 
 
 def settings(freq_hz, xtal_hz=25_000_000):
@@ -39,7 +34,7 @@ def settings(freq_hz, xtal_hz=25_000_000):
             if vco > _VCO_MAX_HZ:
                 break
             a, rem = divmod(vco, xtal_hz)
-            g = _gcd(rem, xtal_hz) if rem else xtal_hz
+            g = gcd(rem, xtal_hz) if rem else xtal_hz
             b, c = rem // g, xtal_hz // g
             if c <= _C_MAX and 15 <= a <= 90:
                 return a, b, c, d, r
@@ -161,10 +156,7 @@ class Si5351:
     def set_near(self, output, grid, freq_hz):
         # The frequency of `grid` nearest freq_hz, on `output`, switched on: what boards need to
         # serve a stepper's set_clock. Returns what the chip makes (exactly what was set).
-        near = grid.near(freq_hz)
-        if not near:
-            raise ValueError("the Si5351 cannot make anything near %d Hz" % freq_hz)
-        made = self.set_freq(output, min(near, key=lambda f: abs(f - freq_hz)))
+        made = self.set_freq(output, grids.nearest(grid, freq_hz, "the Si5351"))
         self.enable(output)
         return made
 

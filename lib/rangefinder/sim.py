@@ -4,6 +4,7 @@
 # readings on CPython, MicroPython and a micro:bit.
 
 from .check import one_of, whole
+from .grids import nearest
 from .pulse import SPEED_MM_S
 
 _PS = 1_000_000_000_000  # picoseconds per second
@@ -121,10 +122,7 @@ class PulsePort:
         if self.grid is None:
             self.freq_hz = freq_hz
         else:
-            near = self.grid.near(freq_hz)
-            if not near:
-                raise ValueError("the clock cannot make anything near %d Hz" % freq_hz)
-            self.freq_hz = min(near, key=lambda f: abs(f - freq_hz))
+            self.freq_hz = nearest(self.grid, freq_hz)
         return self.freq_hz
 
     def fire(self):
