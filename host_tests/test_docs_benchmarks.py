@@ -14,7 +14,8 @@ import bench  # noqa: E402
 
 def test_the_machine_independent_tables_are_what_the_code_prints():
     out = {"shots": bench.shots_table(), "sets": bench.sets_table(),
-           "jitter": bench.jitter_table(), "multifreq": bench.multifreq_table(),
+           "jitter": bench.jitter_table(), "dither_set": bench.dither_on_a_set(),
+           "multifreq": bench.multifreq_table(),
            "float32": bench.float32_vernier(), "microbit": {}, "sizes": []}  # fmt: skip
     text = io.StringIO()
     with contextlib.redirect_stdout(text):

@@ -237,6 +237,39 @@ def multifreq_table():
     return rows
 
 
+def dither_on_a_set(targets=200):
+    # The dither on the Pico PIO board's finite set (RP2040), against an exact oracle: for how
+    # many targets has the set any clock edge (any frequency, any count) within J of the true
+    # stop time, where a dithered shot can tell anything at all; beside it, how often the dither
+    # stopped short (fewer than 150 of its 200 shots dithered), and how often it did so although
+    # such an edge existed: that part is the search's, not the set's.
+    from fractions import Fraction
+
+    grid = grids.rp2040_pll(divider=2, min_hz=24_000_000, sys_min_hz=48_000_000,
+                            sys_max_hz=133_000_000)  # fmt: skip
+    rows = []
+    for j_ps in (50, 300):
+        rng = random.Random(j_ps)
+        has = short = short_though = 0
+        for i in range(targets):
+            d = int(10 ** rng.uniform(math.log10(3e6), math.log10(5e7)))
+            t_s = Fraction(2 * d, 1000 * pulse.SPEED_MM_S)
+            near = any(abs(Fraction(round(t_s * f), f) - t_s) < Fraction(j_ps, 10**12)
+                       for f in grid.freqs_hz if round(t_s * f) >= 1)  # fmt: skip
+            target = sim.Target(d, jitter_ps=j_ps, seed=i + 1)
+            b = jitter.Bisection(F0, 30_000, grid=grid, jitter_ps=j_ps, shots=200)
+            while not b.done:
+                b.feed(target.count(b.freq_hz))
+            stopped = b.result.dithered < 150
+            has += near
+            short += stopped
+            short_though += near and stopped
+        rows.append({"jitter_ps": j_ps, "targets": targets, "edge_within_j": has / targets,
+                     "stopped_short": short / targets,
+                     "short_though_an_edge": short_though / targets})  # fmt: skip
+    return rows
+
+
 def float32_vernier(trials=20_000, seed=1):
     # The papers' formulas in float32 (a board's floats) against the integer resolve: both get
     # the same exact phases (1 mdeg) of a target, f up to 2 GHz, D up to 100 m, the step df
@@ -294,7 +327,8 @@ def microbit_heap():
 
 def main():
     out = {"shots": shots_table(), "sets": sets_table(), "jitter": jitter_table(),
-           "multifreq": multifreq_table(), "float32": float32_vernier()}  # fmt: skip
+           "dither_set": dither_on_a_set(), "multifreq": multifreq_table(),
+           "float32": float32_vernier()}  # fmt: skip
     out["unix"] = micropython_figures([os.path.join(ROOT, ".venv", "bin", "micropython")])
     os.makedirs(os.path.join(ROOT, "build", "vectors"), exist_ok=True)  # run.mjs copies it in
     wasm_runner = os.path.join(ROOT, "wasm", "run.mjs")
@@ -386,6 +420,19 @@ def report(out):
             r["jitter"], r["jitter_ps"], r["method"], 100 * r["bounds_cover"],
             100 * r["u2_cover"], r["rms_um"] / 1000, r["shots"],
             "%.2f mm" % (r["cramer_rao_um"] / 1000) if r["jitter_ps"] else "-"))  # fmt: skip
+    print(
+        "\nThe dither on the Pico PIO board's set (RP2040), uniform jitter, 3 .. 50 m: the exact"
+        " oracle (the set has some clock edge within J of the true stop time) beside how often"
+        " the dither stopped short of its 200 shots, and how often it did although such an edge"
+        " existed (the search's share, not the set's):"
+    )
+    print("| jitter | targets | an edge within J (oracle) | dither stopped short |"
+          " short though an edge existed |")  # fmt: skip
+    print("|---:|---:|---:|---:|---:|")
+    for r in out.get("dither_set", []):
+        print("| +-%d ps | %d | %.0f %% | %.0f %% | %.0f %% |" % (
+            r["jitter_ps"], r["targets"], 100 * r["edge_within_j"], 100 * r["stopped_short"],
+            100 * r["short_though_an_edge"]))  # fmt: skip
     print(
         "\nThree or more frequencies, joint integers by maximum likelihood (resolve_many), on"
         " noisy phases (sim.Target), targets from 0 to the range: gross errors (beyond half the"
