@@ -45,11 +45,13 @@ TOTAL_BUDGET = 40 * 1024
 
 
 def mpy_sizes(tmp_path):
+    # "-s name": the source name stored in the .mpy is the path inside lib/, so the size does not
+    # depend on where the repository was cloned.
     sizes = {}
     for path in sorted(glob.glob(os.path.join(LIB, "**", "*.py"), recursive=True)):
         name = os.path.relpath(path, LIB).replace(os.sep, "/")
         out = tmp_path / (name.replace("/", "_") + ".mpy")
-        p = subprocess.run([MPY_CROSS, "-o", str(out), path], capture_output=True, text=True)
+        p = subprocess.run([MPY_CROSS, "-s", name, "-o", str(out), path], capture_output=True, text=True)
         assert p.returncode == 0, name + ": " + p.stderr
         sizes[name] = out.stat().st_size
     return sizes

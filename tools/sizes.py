@@ -27,10 +27,12 @@ def sizes():
             with open(path) as f:
                 source = f.read()
             out = os.path.join(tmp, "m.mpy")
-            subprocess.run([mpy_cross, "-o", out, path], check=True)
+            # The stored source name is the repository path, so sizes do not depend on the clone's place.
+            name = os.path.relpath(path, ROOT)
+            subprocess.run([mpy_cross, "-s", name, "-o", out, path], check=True)
             rows.append(
                 (
-                    os.path.relpath(path, ROOT),
+                    name,
                     len(source),
                     len(strip(source)),
                     os.path.getsize(out),
