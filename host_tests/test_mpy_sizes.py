@@ -51,7 +51,9 @@ def mpy_sizes(tmp_path):
     for path in sorted(glob.glob(os.path.join(LIB, "**", "*.py"), recursive=True)):
         name = os.path.relpath(path, LIB).replace(os.sep, "/")
         out = tmp_path / (name.replace("/", "_") + ".mpy")
-        p = subprocess.run([MPY_CROSS, "-s", name, "-o", str(out), path], capture_output=True, text=True)
+        p = subprocess.run(
+            [MPY_CROSS, "-s", name, "-o", str(out), path], capture_output=True, text=True
+        )
         assert p.returncode == 0, name + ": " + p.stderr
         sizes[name] = out.stat().st_size
     return sizes

@@ -27,7 +27,7 @@ def sizes():
             with open(path) as f:
                 source = f.read()
             out = os.path.join(tmp, "m.mpy")
-            # The stored source name is the repository path, so sizes do not depend on the clone's place.
+            # The stored source name is the repository path: sizes do not depend on the clone.
             name = os.path.relpath(path, ROOT)
             subprocess.run([mpy_cross, "-s", name, "-o", out, path], check=True)
             rows.append(
