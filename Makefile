@@ -1,5 +1,6 @@
 # make run   a measurement on the simulated board, by the MicroPython unix port
-# make test  install the test tools into .venv, then every test tier; non-zero on any failure
+# make test  install the test tools into .venv (and, as root or with sudo, the system packages of
+#            tools/system_deps.sh), then every test tier; non-zero on any failure
 # make microbit  an emulated BBC micro:bit's REPL with pulse.py and vernier.py on it
 
 VENV := .venv
@@ -7,7 +8,7 @@ PY := $(VENV)/bin/python
 MICROPYTHON := $(VENV)/bin/micropython
 STAMP := $(VENV)/.installed-$(shell cksum < requirements-test.txt | cut -d' ' -f1)
 
-.PHONY: run test lint format sizes bench figures clean
+.PHONY: run test system lint format sizes bench figures clean
 
 $(STAMP): requirements-test.txt
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -26,7 +27,11 @@ $(RUN_VENV)/bin/micropython: requirements-test.txt
 run: $(RUN_VENV)/bin/micropython
 	MICROPYPATH=lib:boards:.frozen $(RUN_VENV)/bin/micropython examples/measure_sim.py $(ARGS)
 
-test: $(STAMP) lint
+# qemu-system-arm, the micro:bit firmware, node and npm: installed when it can, or named at once
+system:
+	tools/system_deps.sh
+
+test: system $(STAMP) lint
 	@echo "== CPython, MicroPython unix and WebAssembly ports, emulated micro:bit, mpy-cross"
 	$(PY) -m pytest -q
 	$(PY) tools/sizes.py
