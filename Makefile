@@ -60,3 +60,11 @@ figures: $(STAMP)
 
 clean:
 	rm -rf build $(VENV) $(RUN_VENV)
+
+# the browser lab (docs/lab.md): the package on MicroPython WebAssembly, served on 127.0.0.1
+LAB_PORT ?= 8000
+LAB_WASM := wasm/node_modules/@micropython/micropython-webassembly-pyscript/micropython.mjs
+.PHONY: lab
+lab:
+	test -e $(LAB_WASM) || (cd wasm && npm ci --no-audit --no-fund)
+	python3 lab/serve.py $(LAB_PORT)

@@ -10,6 +10,7 @@ command -v qemu-system-arm >/dev/null || need+=(qemu-system-arm)  # the emulated
 test -e /usr/share/firmware-microbit-micropython/firmware.hex || need+=(firmware-microbit-micropython)
 command -v node >/dev/null || need+=(nodejs)  # the WebAssembly port
 command -v npm >/dev/null || need+=(npm)
+command -v chromium >/dev/null || need+=(chromium)  # the browser lab's test (Playwright)
 ((${#need[@]})) || exit 0
 
 if [[ "${1:-}" != --check ]]; then

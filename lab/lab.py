@@ -1,0 +1,125 @@
+# The lab page's Python side: runs in the browser on MicroPython WebAssembly (lab.mjs writes it
+# and lib/rangefinder into the port's file system). All the physics is the package's; this only
+# turns its steppers and results into JSON for the page to draw. Inputs come as strings from the
+# form, so int() keeps every digit and a bad one is the package's own ValueError.
+
+import json
+
+from rangefinder import pulse, sim, vernier
+
+SPEEDS = {"light": pulse.SPEED_MM_S, "sound": 343_000}  # light in standard air; sound at 20 C
+
+
+def _speed(name):
+    if name not in SPEEDS:
+        raise ValueError("speed must be one of %s, got %r" % (", ".join(SPEEDS), name))
+    return SPEEDS[name]
+
+
+def _edge_um(j, freq_hz, speed_mm_s):
+    # The j-th clock edge j/f as a distance: T * speed_mm_s * 500 um (pulse.py's conversion).
+    return j * 500 * speed_mm_s // freq_hz
+
+
+class BisectionLab:
+    # One bisection, a shot at a time: the target is sim.Target, the stepper pulse.Bisection.
+    def __init__(self, distance_um, f0_hz, sigma_um, speed="light"):
+        s = _speed(speed)
+        self.speed_mm_s = s
+        self.target = sim.Target(int(distance_um), s)
+        self.stepper = pulse.Bisection(int(f0_hz), int(sigma_um), s)
+        self.steps_needed = pulse.steps_needed(int(f0_hz), int(sigma_um), s)
+        self.bounds = None  # (lo_um, hi_um) after the last shot
+
+    def start(self):
+        return json.dumps(
+            {
+                "distance_um": self.target.distance_um,
+                "speed_mm_s": self.speed_mm_s,
+                "steps_needed": self.steps_needed,
+                "freq_hz": self.stepper.freq_hz,
+            }
+        )
+
+    def shot(self):
+        b = self.stepper
+        f = b.freq_hz
+        n = self.target.count(f)
+        before = self.bounds
+        b.feed(n)
+        r = b.result if b.done else pulse.Result(b)
+        self.bounds = (r.lo_um, r.hi_um)
+        # What to draw: the interval known before this shot (all of [0, (n+2)/f) for the first)
+        # with this clock's edges inside it, and the interval after it.
+        if before is None:
+            x0, x1 = (0, _edge_um(n + 2, f, self.speed_mm_s)) if n < 40 else (r.lo_um, r.hi_um)
+        else:
+            x0, x1 = before
+        pad = (x1 - x0) // 8 + 1
+        x0, x1 = max(0, x0 - pad), x1 + pad
+        j0 = x0 * f // (500 * self.speed_mm_s)
+        j1 = -(-x1 * f // (500 * self.speed_mm_s))
+        edges = [[j, _edge_um(j, f, self.speed_mm_s)] for j in range(j0, min(j1, j0 + 200) + 1)]
+        return json.dumps(
+            {
+                "shot": len(b.shots),
+                "freq_hz": f,
+                "count": n,
+                "lo_um": r.lo_um,
+                "hi_um": r.hi_um,
+                "width_um": r.width_um,
+                "before": before,
+                "view": [x0, x1],
+                "edges": [e for e in edges if x0 <= e[1] <= x1],
+                "done": b.done,
+                "status": r.status,
+                "next_hz": None if b.done else b.freq_hz,
+                "distance_um": r.distance_um,
+                "repr": repr(r),
+            }
+        )
+
+
+def _sawtooth(xs, freq_hz, speed_mm_s):
+    # The noiseless phase of a target at each x, from the simulated board.
+    return [sim.Target(x, speed_mm_s).phase(freq_hz) for x in xs]
+
+
+def vernier_lab(distance_um, f_hz, df_hz, noise_mdeg="0", seed="1", speed="light"):
+    # One reading of both phases from sim.Target, resolved by vernier.resolve (window 0), and
+    # the curves to draw: dPhi over the whole unambiguous range, both phases near the target.
+    s = _speed(speed)
+    d, f, df, u = int(distance_um), int(f_hz), int(df_hz), int(noise_mdeg)
+    t = sim.Target(d, s, phase_noise_mdeg=u, seed=int(seed))
+    f2 = f + df
+    p1, p2 = t.phase(f), t.phase(f2)
+    r = vernier.resolve(p1, p2, f, df, s, u_phase_mdeg=u)
+    d_max = 500 * s // df  # eq. (10)
+    lam = 500 * s // f  # eq. (4)
+    full = [d_max * i // 200 for i in range(201)]
+    dphi = [(b - a) % vernier.TURN for a, b in zip(_sawtooth(full, f, s), _sawtooth(full, f2, s))]
+    z0 = max(0, d - 3 * lam)
+    near = [z0 + 6 * lam * i // 600 for i in range(601)]
+    return json.dumps(
+        {
+            "f_hz": f,
+            "f2_hz": f2,
+            "p1_mdeg": p1,
+            "p2_mdeg": p2,
+            "dphi_mdeg": p2 - p1,
+            "delta_n": vernier.delta_n(p1, p2),
+            "n": r.n,
+            "n2": r.n2,
+            "distance_um": r.distance_um,
+            "distance1_um": r.distance1_um,
+            "coarse_um": r.coarse_um,
+            "status": r.status,
+            "margin": r.margin,
+            "repr": repr(r),
+            "d_max_um": d_max,
+            "lambda_um": lam,
+            "target_um": d,
+            "full": {"x": full, "dphi": dphi},
+            "near": {"x": near, "p1": _sawtooth(near, f, s), "p2": _sawtooth(near, f2, s)},
+        }
+    )
