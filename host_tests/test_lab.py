@@ -70,7 +70,6 @@ def page(server):
         page.wait_for_function("document.body.dataset.ready", timeout=20_000)
         status = page.inner_text("#status")
         assert page.evaluate("document.body.dataset.ready") == "1", status
-        page.problems = problems
         yield page
         os.makedirs(os.path.dirname(SHOT), exist_ok=True)
         page.screenshot(path=SHOT, full_page=True)

@@ -46,17 +46,14 @@ async function start() {
   names.forEach((n, i) => mp.FS.writeFile("/lib/rangefinder/" + n, texts[i]));
   mp.FS.writeFile("/lib/lab.py", await fetchText("lab.py"));
   lab = mp.pyimport("lab");
-  mp.runPython("import sys\n_lab_v = '%d.%d.%d' % sys.implementation.version[:3]");
-  const mpv = mp.globals.get("_lab_v");
-  mp.globals.delete("_lab_v");
-  const rfv = mp.pyimport("rangefinder").__version__;
+  const about = JSON.parse(lab.about());
   $("status").textContent =
-    `Ready: MicroPython ${mpv} (WebAssembly), rangefinder ${rfv}, ` +
+    `Ready: MicroPython ${about.micropython} (WebAssembly), rangefinder ${about.rangefinder}, ` +
     `${names.length} files from lib/rangefinder/ (${names.join(", ")}).`;
   for (const id of ["b-start", "v-run", "r-run"]) $(id).disabled = false;
-  document.body.dataset.ready = "1";
   startBisection();
   runVernier();
+  document.body.dataset.ready = "1"; // the test waits for this
 }
 
 // A Python exception's last line (the message); the whole traceback goes to the console.
@@ -67,14 +64,9 @@ function pyError(e) {
 }
 
 function showError(id, e) {
-  const el = $(id);
-  if (e === null) {
-    el.hidden = true;
-    el.textContent = "";
-  } else {
-    el.hidden = false;
-    el.textContent = pyError(e);
-  }
+  const node = $(id);
+  node.hidden = e === null;
+  node.textContent = e === null ? "" : pyError(e);
 }
 
 // ---------- small SVG and formatting helpers (display only)

@@ -4,10 +4,17 @@
 # form, so int() keeps every digit and a bad one is the package's own ValueError.
 
 import json
+import sys
 
+import rangefinder
 from rangefinder import pulse, sim, vernier
 
 SPEEDS = {"light": pulse.SPEED_MM_S, "sound": 343_000}  # light in standard air; sound at 20 C
+
+
+def about():
+    v = sys.implementation.version
+    return json.dumps({"micropython": "%d.%d.%d" % v[:3], "rangefinder": rangefinder.__version__})
 
 
 def _speed(name):
