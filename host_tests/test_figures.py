@@ -321,8 +321,9 @@ def test_the_jitter_figure_s_bounds_hold_and_its_error_meets_cramer_rao():
     for r in rows:
         k = r["shots"]
         assert r["uniform: bounds hold"] == 1.0  # widened by J: always true
-        # gauss: widened by 4.5 sigma, 2 Q(4.5) a shot; 100 targets resolve 1 %.
-        assert r["gauss: bounds hold"] >= min(0.99, 1 - k * 2 * q_tail(4.5))
+        # gauss: widened by 4.5 sigma, so 2 Q(4.5) a shot misses (union bound over the K
+        # shots, >= 99.8 %); one miss of the 100 targets allowed.
+        assert r["gauss: bounds hold"] >= 1 - k * 2 * q_tail(4.5) - 0.01
         for kind, eff in (("uniform", 1.0), ("gauss", math.sqrt(math.pi / 2))):
             cr = eff * 300 * c_um_per_ps / math.sqrt(k) / 1000  # every shot of the budget used
             assert abs(r[kind + ": Cramer-Rao mm"] - cr) < 0.01 * cr, (kind, k)

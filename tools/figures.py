@@ -313,8 +313,8 @@ def g_fig7():
 
 def budget():
     # Beyond the papers: each input's share of U_N and U_D (k |c u|, eqs. 11-13) for the
-    # set-up, 1.8 / 1.825 GHz and the measured 0.82 deg, against D: the phases dominate to tens
-    # of metres, then the oscillator's u_f (U_N first: it is f/df times as sensitive).
+    # set-up, 1.8 / 1.825 GHz and the measured 0.82 deg, against D: the phases dominate up to
+    # about 200 m, then the oscillator's u_f; the refractive index never does.
     header, rows = ["distance_um"], []
     for i in range(61):
         d = int(10 ** (5 + i / 15))  # 0.1 m .. 1 km
