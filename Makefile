@@ -1,14 +1,15 @@
 # make run   a measurement on the simulated board, by the MicroPython unix port
 # make test  install the test tools into .venv (and, as root or with sudo, the system packages of
 #            tools/system_deps.sh), then every test tier; non-zero on any failure
-# make microbit  an emulated BBC micro:bit's REPL with pulse.py and vernier.py on it
+# make microbit  an emulated BBC micro:bit's REPL with the core modules on it
+# make microbit-hex  one ready .hex per classroom program of examples/microbit/, in build/microbit/
 
 VENV := .venv
 PY := $(VENV)/bin/python
 MICROPYTHON := $(VENV)/bin/micropython
 STAMP := $(VENV)/.installed-$(shell cksum < requirements-test.txt | cut -d' ' -f1)
 
-.PHONY: run test system lint format sizes bench figures clean
+.PHONY: run test system microbit microbit-hex lint format sizes bench figures clean
 
 $(STAMP): requirements-test.txt
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -39,6 +40,10 @@ test: system $(STAMP) lint
 # the emulated micro:bit's REPL with the stripped core modules on it (Ctrl-] quits)
 microbit: $(STAMP)
 	$(PY) tools/microbit.py repl
+
+# what a teacher flashes: the firmware, the stripped core and the program as main.py
+microbit-hex: $(STAMP)
+	$(PY) tools/microbit.py hex
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

@@ -126,7 +126,7 @@ def test_the_core_modules_are_on_the_board(board):
 def test_each_core_module_imports_with_3_kb_free(board, name):
     board.soft_reset()
     before = board.mem_free()
-    board.run("import %s" % name[:-3])
+    board.load(name[:-3])
     after = board.mem_free()
     print("%s: %d B free before the import, %d B after" % (name, before, after))
     assert after >= HEAP_FREE_MIN, "%s: only %d B free after the import" % (name, after)
@@ -139,8 +139,8 @@ def test_each_core_module_imports_with_3_kb_free(board, name):
 def test_both_core_modules_import_with_3_kb_free(board):
     board.soft_reset()
     try:
-        board.run("import pulse")
-        board.run("import vernier")
+        board.load("pulse")
+        board.load("vernier")
         after = board.mem_free()
     finally:
         board.soft_reset()
@@ -150,7 +150,7 @@ def test_both_core_modules_import_with_3_kb_free(board):
 
 def test_bisections_on_the_board_match_cpython(board):
     board.soft_reset()
-    board.run("import pulse")
+    board.load("pulse")
     board.run(BISECT)
     got = [board.call("B", d, f0, s) for _, d, f0, s, _, _ in BISECTIONS]
     assert got == [run_case(case)[1] for case in BISECTIONS]
@@ -161,7 +161,7 @@ def test_bisections_on_the_board_match_cpython(board):
 def test_bisections_on_a_grid_that_splits_match_cpython(board):
     # pulse.py asks a grid with split() for its choice: the same on the board's 1.9.2.
     board.soft_reset()
-    board.run("import pulse")
+    board.load("pulse")
     board.run(SPLIT_GRID)
     got = [board.call("S", d, s) for d, s in SPLITS]
     from rangefinder import pulse
@@ -174,7 +174,7 @@ def test_bisections_on_a_grid_that_splits_match_cpython(board):
 
 def test_resolves_on_the_board_match_cpython(board):
     board.soft_reset()
-    board.run("import vernier")
+    board.load("vernier")
     board.run(RESOLVE)
     assert len(VERNIERS) >= 10
     got = [board.call("R", *case[:5]) for case in VERNIERS]
@@ -190,8 +190,8 @@ def test_both_methods_run_with_both_core_modules_imported(board):
     p1, p2 = vernier.phase(d, f), vernier.phase(d, f + df)
     board.soft_reset()
     try:
-        board.run("import pulse")
-        board.run("import vernier")
+        board.load("pulse")
+        board.load("vernier")
         got = board.value(
             "s+' | %s %d %d'%(v.status,v.n,v.distance_um)",
             setup="import gc\nb=pulse.Bisection(50000000,10000)\nwhile not b.done:\n"

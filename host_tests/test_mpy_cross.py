@@ -35,7 +35,14 @@ def test_every_module_compiles(tmp_path):
 # 2904 B pulse.py no longer ran the board's bisections (a MemoryError): it is 2875 B now.
 # vernier.py grew to 2057 B with the checks of its speed and window (3872 B free with both),
 # and to 2072 B with distance_um the best estimate (distance1_um f's alone, combined_um kept).
-CORE_BUDGETS = {"pulse.py": 2885, "vernier.py": 2080}
+# pulse.py then split in two (interval.py 851 B, the model and the result; pulse.py 2149 B, the
+# stepper base and the bisection): the board compiles each on its own, and the 44-line
+# bisection lab beside the 2875 B whole failed (MemoryError) where beside the two it runs
+# (host_tests/test_microbit_programs.py). pulse.py is compiled first, with more heap free.
+CORE_BUDGETS = {"interval.py": 900, "pulse.py": 2160, "vernier.py": 2080}
+# What each core module may import: gc, and another core module by a relative import that
+# tools/strip.py makes flat for the board.
+CORE_IMPORTS = {"interval.py": [], "pulse.py": ["gc", "interval"], "vernier.py": []}
 
 
 def test_core_modules_fit_the_micro_bit_budget():
@@ -45,23 +52,37 @@ def test_core_modules_fit_the_micro_bit_budget():
         assert size <= budget, "%s: %d bytes stripped > %d" % (name, size, budget)
 
 
-def test_core_modules_import_nothing():
-    for name in CORE_BUDGETS:
+def test_core_modules_import_only_each_other():
+    for name, allowed in CORE_IMPORTS.items():
         with open(os.path.join(ROOT, "lib", "rangefinder", name)) as f:
             tree = ast.parse(f.read())
         imports = [n for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))]
-        assert imports == [], name
+        names = [n.module if isinstance(n, ast.ImportFrom) else n.names[0].name for n in imports]
+        assert names == allowed, name
+        assert all(n.level == 1 for n in imports if isinstance(n, ast.ImportFrom)), name
+
+
+def test_stripped_core_imports_are_flat():
+    with open(os.path.join(ROOT, "lib", "rangefinder", "pulse.py")) as f:
+        text = strip.strip(f.read())
+    assert "\nfrom interval import " in text
 
 
 def stripped(tmp_path, name):
-    # The core module `name` as the micro:bit gets it (tools/strip.py), imported on its own.
-    with open(os.path.join(ROOT, "lib", "rangefinder", name + ".py")) as f:
-        (tmp_path / (name + "_stripped.py")).write_text(strip.strip(f.read()))
+    # The core module `name` as the micro:bit gets it (tools/strip.py), imported with the other
+    # core modules stripped beside it under their flat names (as `name`_stripped).
+    for other in CORE_BUDGETS:
+        with open(os.path.join(ROOT, "lib", "rangefinder", other)) as f:
+            text = strip.strip(f.read())
+        flat = other if other != name + ".py" else name + "_stripped.py"
+        (tmp_path / flat).write_text(text)
     sys.path.insert(0, str(tmp_path))
     try:
         return importlib.import_module(name + "_stripped")
     finally:
         sys.path.remove(str(tmp_path))
+        for other in CORE_BUDGETS:
+            sys.modules.pop(other[:-3], None)
 
 
 def test_stripped_core_behaves_like_the_source(tmp_path):

@@ -1,10 +1,14 @@
 """An emulated BBC micro:bit v1 (QEMU `-M microbit`, Debian's MicroPython 1.9.2 firmware) with the
-stripped core modules on it: lib/rangefinder/pulse.py and vernier.py, as the flat files pulse.py
-and vernier.py (the micro:bit has no directories).
+stripped core modules on it: lib/rangefinder/interval.py, pulse.py and vernier.py, as flat files
+of those names (the micro:bit has no directories).
 
     python tools/microbit.py repl          start the board, put the core on it, open its REPL
     python tools/microbit.py exec CODE     the same, then run CODE there and print what it prints
     python tools/microbit.py mem           heap free after a soft reset and after each import
+    python tools/microbit.py hex [PROGRAM.py]...
+                                           one ready .hex per classroom program (default: those
+                                           of examples/microbit/) in build/microbit/: the
+                                           firmware, the stripped core and the program as main.py
 
 `Microbit` is what host_tests/test_microbit.py uses: it starts QEMU with the serial port on a
 pty, talks to MicroPython's raw REPL through pyserial, uploads files in chunks of about 200 bytes
@@ -19,6 +23,7 @@ them).
 """
 
 import atexit
+import glob
 import os
 import re
 import shutil
@@ -36,10 +41,15 @@ from strip import strip  # noqa: E402
 
 FIRMWARE = "/usr/share/firmware-microbit-micropython/firmware.hex"
 QEMU = "qemu-system-arm"
-CORE = ("pulse.py", "vernier.py")  # from lib/rangefinder/, put as flat files
+CORE = ("interval.py", "pulse.py", "vernier.py")  # from lib/rangefinder/, put as flat files
 CHUNK = 200  # characters of file text per raw-REPL exec
 RAW_BANNER = b"raw REPL; CTRL-B to exit\r\n>"
 APT_HINT = "apt-get install qemu-system-arm firmware-microbit-micropython (.ci/run does it)"
+
+
+HEX_TOOL = os.path.join(HERE, "microbit_hex")  # @microbit/microbit-fs, pinned in its lockfile
+PROGRAMS = os.path.join(ROOT, "examples", "microbit")
+HEX_DIR = os.path.join(ROOT, "build", "microbit")
 
 
 class BoardError(Exception):
@@ -57,6 +67,83 @@ def stripped_core():
         with open(os.path.join(ROOT, "lib", "rangefinder", name)) as f:
             out[name] = strip(f.read())
     return out
+
+
+def core_for(program_text):
+    # The stripped core modules a program needs: those it imports, and what they import.
+    needs = {"interval.py"} if re.search(r"^import pulse\b", program_text, re.M) else set()
+    needs |= {name for name in CORE if re.search(r"^import %s\b" % name[:-3], program_text, re.M)}
+    return {name: text for name, text in stripped_core().items() if name in needs}
+
+
+def build_hex(program, out_dir=HEX_DIR, firmware=FIRMWARE):
+    # program.py -> out_dir/program.hex: the firmware with the program as main.py and the core
+    # modules it needs, by @microbit/microbit-fs (npm ci in tools/microbit_hex/ the first time).
+    node, npm = shutil.which("node"), shutil.which("npm")
+    if node is None or npm is None:
+        raise BoardError("micro:bit .hex: needs node and npm (apt-get install nodejs npm)")
+    if not os.path.exists(os.path.join(HEX_TOOL, "node_modules", "@microbit", "microbit-fs")):
+        p = subprocess.run([npm, "ci", "--no-audit", "--no-fund"], cwd=HEX_TOOL,
+                           capture_output=True, text=True)  # fmt: skip
+        if p.returncode != 0:
+            raise BoardError("micro:bit .hex: npm ci failed:\n" + p.stdout + p.stderr)
+    os.makedirs(out_dir, exist_ok=True)
+    with open(program) as f:
+        text = f.read()
+    name = os.path.splitext(os.path.basename(program))[0]
+    specs = ["main.py=" + os.path.abspath(program)]
+    for core, core_text in core_for(text).items():
+        path = os.path.join(out_dir, core)
+        with open(path, "w") as f:
+            f.write(core_text)
+        specs.append(core + "=" + path)
+    out = os.path.join(out_dir, name + ".hex")
+    p = subprocess.run([node, os.path.join(HEX_TOOL, "hex.mjs"), firmware, out] + specs,
+                       capture_output=True, text=True)  # fmt: skip
+    if p.returncode != 0:
+        raise BoardError("micro:bit .hex: %s failed:\n%s%s" % (name, p.stdout, p.stderr))
+    return out
+
+
+def boot(hex_path, timeout=60, qemu=QEMU, then=None):
+    # What a .hex prints on the serial port from power-on until MicroPython's prompt (main.py
+    # done) or an error: the board as a teacher flashes it. then: lines typed at that prompt
+    # afterwards (the heap main.py left, say); returns (main.py's output, what the last printed).
+    exe = shutil.which(qemu)
+    if exe is None:
+        raise BoardError("micro:bit emulator: no %s command; %s" % (qemu, APT_HINT))
+    cmd = [exe, "-M", "microbit", "-device", "loader,file=" + hex_path]
+    cmd += ["-nographic", "-serial", "stdio", "-monitor", "none"]
+    with tempfile.TemporaryFile() as log:
+        proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=log, stderr=subprocess.STDOUT)
+
+        def until(marker, start):
+            deadline = time.monotonic() + timeout
+            text = ""
+            while time.monotonic() < deadline and proc.poll() is None:
+                time.sleep(0.2)
+                log.seek(0)
+                text = log.read().decode("utf-8", "replace").replace("\r\n", "\n")
+                if text.count(marker) >= start:
+                    return text
+            raise BoardError(
+                "micro:bit: %s: no prompt within %d s:\n%s" % (hex_path, timeout, text)
+            )
+
+        try:
+            text = until(">>> ", 1)
+            out = text[: text.index("MicroPython v")].lstrip(" \x00")
+            if then is None:
+                return out
+            for i, line in enumerate(then):
+                proc.stdin.write(line.encode() + b"\r")
+                proc.stdin.flush()
+                text = until(">>> ", i + 2)
+            reply = text.rsplit(">>> ", 2)[1]
+            return out, reply.split("\n", 1)[1] if "\n" in reply else ""
+        finally:
+            os.kill(proc.pid, signal.SIGTERM)
+            proc.wait(5)
 
 
 def checksum(text):
@@ -321,6 +408,26 @@ class Microbit:
                 raise e
             self._garbled(e)
 
+    def load(self, name):
+        # import name, unwrapped: run()'s exec() costs a level of the board's tiny C stack, and
+        # pulse.py imports interval.py, which the compiler then needs every level for. Checked by
+        # the module's name printed back; a garbled import (ImportError, SyntaxError, NameError)
+        # is retried, a MemoryError or RuntimeError is the board's answer.
+        code = "import %s\nprint(%s.__name__)" % (name, name)
+        for attempt in range(self.tries):
+            try:
+                out, err = self.exec_raw(code)
+                if not err and out == name + "\n":
+                    return
+                if "MemoryError" in err or "RuntimeError" in err or attempt == self.tries - 1:
+                    raise BoardError("on the micro:bit:\nimport %s\n%s%s" % (name, out, err))
+                raise Garbled("import %s: %r" % (name, (out + err)[-300:]))
+            except Garbled as e:
+                if attempt == self.tries - 1:
+                    raise
+                self._garbled(e)
+                self.raw()
+
     def mem_free(self):
         # gc.mem_free() after a collection, by a short unwrapped exec that leaves little on the
         # heap while it measures (run()'s check would keep about 900 B alive). The number comes
@@ -362,6 +469,15 @@ class Microbit:
 
 
 def main(argv):
+    if len(argv) >= 2 and argv[1] == "hex":
+        programs = argv[2:] or sorted(glob.glob(os.path.join(PROGRAMS, "*.py")))
+        try:
+            for program in programs:
+                print(os.path.relpath(build_hex(program), ROOT))
+        except BoardError as e:
+            print(e, file=sys.stderr)
+            return 1
+        return 0
     if len(argv) < 2 or argv[1] not in ("repl", "exec", "mem"):
         print(__doc__.split("\n\n")[1], file=sys.stderr)
         return 2
@@ -377,12 +493,12 @@ def main(argv):
                 print("free after a soft reset: %d B" % mb.mem_free())
                 for name in CORE:
                     mb.soft_reset()
-                    mb.run("import gc\nimport %s" % name[:-3])
+                    mb.load(name[:-3])
                     print("free after import %s alone: %d B" % (name[:-3], mb.mem_free()))
                 mb.soft_reset()
                 mb.run("import gc")
                 for name in CORE:
-                    mb.run("import %s" % name[:-3])
+                    mb.load(name[:-3])
                 print("free after import %s: %d B" % (", ".join(n[:-3] for n in CORE),
                                                       mb.mem_free()))  # fmt: skip
             else:

@@ -1,10 +1,13 @@
-"""Write the mip package files: package.json (the library) and package-<board>.json (the library
-plus that board file, installed as a top-level module), and manifest.py's version. The version
-lives in one place, lib/rangefinder/__init__.py's __version__; everything else is written from
-it. They sit at the top of the repository
-because mip resolves relative paths against the package file's own location, and "../" does not
-travel through a URL. `python tools/packages.py --check` fails when one is out of date (the tests
-run it).
+"""Write the mip package files: package.json (the library) and package-<board>.json (that board
+file, installed as a top-level module, with the library as its one dependency), and manifest.py's
+version. The version lives in one place, lib/rangefinder/__init__.py's __version__, and the
+repository's address in one other, pyproject.toml's [tool.rangefinder] repository; everything
+else is written from them. The files sit at the top of the repository because mip resolves
+relative paths against the package file's own location, and "../" does not travel through a URL.
+A dependency cannot be relative (mip and mpremote take a dep as an index name, a local file or an
+absolute URL), so the board files name the library by the repository's address: whoever
+publishes a copy sets it once in pyproject.toml and runs this. `python tools/packages.py
+--check` fails when a file is out of date (the tests run it).
 
     mpremote mip install github:OWNER/rangefinder/package-rf_pico_pio.json
 """
@@ -13,6 +16,8 @@ import glob
 import json
 import os
 import sys
+
+import tomllib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -25,7 +30,15 @@ def version():
     raise SystemExit("no __version__ in lib/rangefinder/__init__.py")
 
 
+def repository():
+    with open(os.path.join(ROOT, "pyproject.toml"), "rb") as f:
+        return tomllib.load(f)["tool"]["rangefinder"]["repository"]
+
+
 VERSION = version()
+# The library, as a board package's dependency: the default branch, as a board file installed
+# without @ref comes from.
+LIBRARY_DEP = [repository() + "/package.json", "HEAD"]
 
 
 def library():
@@ -40,8 +53,11 @@ def packages():
         name = os.path.basename(board)
         if name.startswith("rf_cp_"):
             continue  # CircuitPython installs with circup and a copy, not mip
-        urls = library() + [[name, "boards/" + name]]
-        out["package-" + name[:-3] + ".json"] = {"urls": urls, "deps": [], "version": VERSION}
+        out["package-" + name[:-3] + ".json"] = {
+            "urls": [[name, "boards/" + name]],
+            "deps": [LIBRARY_DEP],
+            "version": VERSION,
+        }
     return out
 
 

@@ -1,32 +1,20 @@
-# Pulsed time of flight with a counter, refined by frequency: the counter model, the number of
-# steps the bisection needs (eq. 32) and the bisection stepper (eqs. 27-33, with the errata of
-# docs/errata.md). Khan & Buttazzo (2017), Int. J. Embedded Systems 9(2), 157-167.
+# Pulsed time of flight with a counter, refined by frequency: the number of steps the bisection
+# needs (eq. 32), the base every pulsed stepper shares and the bisection stepper (eqs. 27-33,
+# with the errata of docs/errata.md).
+# Khan & Buttazzo (2017), Int. J. Embedded Systems 9(2), 157-167. The counter model, the exact
+# interval and the result are interval.py's (units and notation there).
 #
-# Integer math. Units: distance in micrometres (_um), frequency in hertz (_hz), wave speed in
-# millimetres per second (_mm_s). A time T in seconds is kept as exact fractions: a shot at f
-# with count N says N/f <= T < (N+1)/f (eq. 3), and `iv = (a, b, c, d)` holds the intersection
-# of all shots, a/b <= T < c/d. The distance of a time T is T * speed_mm_s * 500 um (eq. 2).
-#
-# This module imports nothing, so it can be copied alone onto a board with a flat file system
-# (the micro:bit); keep it small (host_tests/test_mpy_cross.py).
+# This module imports only interval.py, so the two can be copied alone onto a board with a flat
+# file system (the micro:bit); keep it small (host_tests/test_mpy_cross.py).
 
-SPEED_MM_S = 299711535885  # light in standard air: c / 1.00027
+import gc
 
-OK = "ok"
-INCONSISTENT = "inconsistent"  # the shots' intervals do not intersect: noise, motion, wiring
-COARSE = "coarse"  # stopped wider than sigma: the frequencies cannot split the interval further
+# The micro:bit compiled this module a moment ago: its parse tree is garbage now. Collected before
+# interval.py is compiled, it leaves that compile an unfragmented heap (a 44-line classroom
+# program failed there with a MemoryError without it; host_tests/test_microbit_programs.py).
+gc.collect()
 
-
-def count(distance_um, freq_hz, speed_mm_s=SPEED_MM_S):
-    # N = floor(T * f) with T = 2d/c (eq. 1). Unchecked: the model in the stepper's hot loop on
-    # the micro:bit; sim.Target checks what it is given.
-    return 2 * distance_um * freq_hz // (1000 * speed_mm_s)
-
-
-def positive(name, value):
-    # Whole numbers > 0 only: the measuring path stays in integers.
-    if not isinstance(value, int) or value <= 0:
-        raise ValueError("%s must be an int > 0, got %r" % (name, value))
+from .interval import COARSE, INCONSISTENT, OK, SPEED_MM_S, Result, count, positive  # noqa: E402, F401
 
 
 def steps_needed(f0_hz, sigma_um, speed_mm_s=SPEED_MM_S):
@@ -41,45 +29,9 @@ def steps_needed(f0_hz, sigma_um, speed_mm_s=SPEED_MM_S):
     return n
 
 
-class Result:
-    # lo_um <= true distance <= hi_um (rounded outwards); distance_um is the middle (rounded).
-    def __init__(self, s):
-        if not s.shots:
-            raise ValueError("no shots yet")
-        k = 500 * s.speed_mm_s
-        a, b, c, d = s.iv
-        self.method = s.method
-        self.status = s.status
-        self.shots = s.shots[:]  # (freq_hz, count), the first included: a copy
-        self.steps = len(s.shots) - 1  # after the first, as the paper counts them
-        self.lo_um = a * k // b
-        self.hi_um = -(-c * k // d)
-        self.width_um = self.hi_um - self.lo_um
-        self.distance_um = (k * (a * d + c * b) + b * d) // (2 * b * d)
-        self.u_um = self.width_um * 289 // 1000  # GUM: rectangular, width / sqrt(12)
-
-    def __repr__(self):
-        return "<%s %s: %d um in [%d, %d], %d shots>" % (
-            self.method,
-            self.status,
-            self.distance_um,
-            self.lo_um,
-            self.hi_um,
-            len(self.shots),
-        )
-
-
-class Bisection:
-    method = "bisection"
-
-    def __init__(self, f0_hz, sigma_um, speed_mm_s=SPEED_MM_S, grid=None):
-        self._limit = steps_needed(f0_hz, sigma_um, speed_mm_s) + 16
-        self._start(f0_hz, sigma_um, speed_mm_s)
-        self.grid = grid
-        if grid is not None:
-            self.freq_hz = min(grid.near(f0_hz) or [0], key=lambda f: abs(f - f0_hz))
-            positive("grid near f0_hz", self.freq_hz)
-
+class Stepper:
+    # Shots in, the exact interval out: feed() intersects each shot's interval with the others
+    # and asks _next() (the subclass: a method's choice of the next frequency) what comes next.
     def _start(self, f0_hz, sigma_um, speed_mm_s):
         # The caller has checked f0_hz and speed_mm_s.
         self.freq_hz = f0_hz
@@ -91,19 +43,12 @@ class Bisection:
         self.result = None
         self.iv = (0, 1, 1, 0)  # [0, infinity)
 
-    def _near(self, f):
-        g = self.grid
-        if g is None:
-            return [g for g in (f - 1, f, f + 1) if g > 0]  # every integer Hz
-        # A grid with split() searches its whole set for the interval (grids.py).
-        return g.split(self.iv, f) if hasattr(g, "split") else g.near(f)
-
     def _end(self, status):
         self.status = status
         self.done = True
         self.result = Result(self)
 
-    def feed(self, count, actual_hz=None):
+    def feed(self, count, actual_hz=None):  # noqa: F811 - the count of a shot, not the model
         if self.done:
             raise ValueError("feed: stepper is done")
         if not isinstance(count, int) or count < 0:
@@ -121,6 +66,25 @@ class Bisection:
         else:
             self.iv = (a, b, c, d)
             self._next()
+
+
+class Bisection(Stepper):
+    method = "bisection"
+
+    def __init__(self, f0_hz, sigma_um, speed_mm_s=SPEED_MM_S, grid=None):
+        self._limit = steps_needed(f0_hz, sigma_um, speed_mm_s) + 16
+        self._start(f0_hz, sigma_um, speed_mm_s)
+        self.grid = grid
+        if grid is not None:
+            self.freq_hz = min(grid.near(f0_hz) or [0], key=lambda f: abs(f - f0_hz))
+            positive("grid near f0_hz", self.freq_hz)
+
+    def _near(self, f):
+        g = self.grid
+        if g is None:
+            return [g for g in (f - 1, f, f + 1) if g > 0]  # every integer Hz
+        # A grid with split() searches its whole set for the interval (grids.py).
+        return g.split(self.iv, f) if hasattr(g, "split") else g.near(f)
 
     def _next(self):
         a, b, c, d = self.iv

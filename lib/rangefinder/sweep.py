@@ -1,18 +1,18 @@
 # F-inc and F-dec (Khan & Buttazzo 2017, section 3, eqs. 13-21) as steppers, and the single
-# shot (eqs. 4-7). They share the exact interval and the result of pulse.Bisection: every shot
-# narrows the interval [N/f, (N+1)/f), and the result is its exact intersection.
+# shot (eqs. 4-7). They share the bisection's small base (pulse.Stepper): every shot narrows the
+# interval [N/f, (N+1)/f), and the result is its exact intersection.
 
-from .pulse import COARSE, OK, SPEED_MM_S, Bisection, positive
+from .interval import COARSE, OK, SPEED_MM_S, positive
+from .pulse import Stepper
 
 
-class _Sweep(Bisection):
+class _Sweep(Stepper):
     def __init__(self, f0_hz, gap_hz, speed_mm_s, max_steps):
         positive("f0_hz", f0_hz)
         positive("speed_mm_s", speed_mm_s)
         if not isinstance(gap_hz, int) or not 0 < gap_hz < f0_hz:
             raise ValueError("gap_hz must be an int in (0, f0_hz=%d), got %r" % (f0_hz, gap_hz))
         self._start(f0_hz, None, speed_mm_s)
-        self.grid = None
         self.f0_hz = f0_hz
         self.gap_hz = gap_hz
         # Every loop is bounded: eq. (17) is F-inc's worst case for N0 >= 1, and f0/G bounds F-dec.
@@ -48,7 +48,7 @@ class FDec(_Sweep):
         _Sweep.__init__(self, f0_hz, gap_hz, speed_mm_s, max_steps)
 
 
-class Single(Bisection):
+class Single(Stepper):
     # One shot: N/f0 <= T < (N+1)/f0 (eqs. 6-7), the middle being eq. (5).
     method = "single"
 
@@ -56,7 +56,6 @@ class Single(Bisection):
         positive("f0_hz", f0_hz)
         positive("speed_mm_s", speed_mm_s)
         self._start(f0_hz, None, speed_mm_s)
-        self.grid = None
 
     def _next(self):
         self._end(OK)

@@ -1,0 +1,80 @@
+"""The classroom programs of examples/microbit/ as a teacher ships them: `make microbit-hex` builds
+one .hex per program (the firmware, the stripped core modules it imports and the program as
+main.py, by @microbit/microbit-fs), and the emulated board that boots that very .hex prints what
+CPython prints for the same program and the same stripped modules."""
+
+import glob
+import os
+import subprocess
+import sys
+
+import pytest
+from conftest import ROOT
+
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import microbit  # noqa: E402
+
+PROGRAMS = sorted(glob.glob(os.path.join(ROOT, "examples", "microbit", "*.py")))
+# The heap a program leaves when it ends, typed at the prompt afterwards, as measured when the
+# budget was written: the Vernier lab 6496 B. The bisection lab leaves too little for the
+# prompt's parser to take a line ("MemoryError: parser could not allocate enough memory"), so
+# its heap is measured by its running at all, in the test above.
+HEAP_LEFT_MIN = {"vernier_lab.py": 5000}
+# Typed at the prompt once main.py is done, with what it imported still there.
+# One short line at a time: the bisection lab leaves too little for the parser to take them as one.
+HEAP_LEFT = ["import gc", "gc.collect()", "gc.mem_free()"]
+
+
+def on_cpython(program, tmp_path):
+    # The program with the stripped core modules under their flat names, as on the board.
+    with open(program) as f:
+        text = f.read()
+    for name, core in microbit.core_for(text).items():
+        (tmp_path / name).write_text(core)
+    env = dict(os.environ, PYTHONPATH=str(tmp_path))
+    p = subprocess.run([sys.executable, program], capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr
+    return p.stdout
+
+
+def test_there_are_the_bisection_and_the_vernier_labs():
+    assert [os.path.basename(p) for p in PROGRAMS] == ["bisection_lab.py", "vernier_lab.py"]
+
+
+@pytest.mark.parametrize("program", PROGRAMS, ids=os.path.basename)
+def test_a_classroom_program_is_30_to_60_lines(program):
+    with open(program) as f:
+        assert 30 <= len(f.read().splitlines()) <= 60
+
+
+@pytest.mark.parametrize("program", PROGRAMS, ids=os.path.basename)
+def test_the_hex_of_a_program_boots_and_prints_what_cpython_prints(program, tmp_path):
+    hex_path = microbit.build_hex(program, out_dir=str(tmp_path / "hex"))
+    got = microbit.boot(hex_path)
+    assert "Error" not in got, got
+    assert got == on_cpython(program, tmp_path)
+
+
+@pytest.mark.parametrize("program", [p for p in PROGRAMS if p.endswith("vernier_lab.py")])
+def test_a_program_leaves_heap_to_spare_on_the_board(program, tmp_path):
+    hex_path = microbit.build_hex(program, out_dir=str(tmp_path / "hex"))
+    _, reply = microbit.boot(hex_path, then=HEAP_LEFT)
+    free = int(reply.split()[0])
+    print("%s: %d B of heap free when it ends" % (os.path.basename(program), free))
+    assert free >= HEAP_LEFT_MIN[os.path.basename(program)]
+
+
+def test_make_microbit_hex_builds_one_hex_per_program():
+    p = subprocess.run(
+        [sys.executable, os.path.join(ROOT, "tools", "microbit.py"), "hex"],
+        capture_output=True,
+        text=True,
+    )
+    assert p.returncode == 0, p.stderr
+    built = p.stdout.split()
+    assert [os.path.basename(h) for h in built] == [
+        os.path.basename(pr)[:-3] + ".hex" for pr in PROGRAMS
+    ]
+    for h in built:
+        with open(os.path.join(ROOT, h)) as f:
+            assert f.readline().startswith(":")  # Intel hex
