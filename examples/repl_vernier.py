@@ -38,6 +38,6 @@ print(
     % (r.distance1_um, r.distance2_um, r.distance_um)
 )
 
-# >>> gum.integer_budget(F_HZ, DF_HZ, r.distance_um, 0.1).U   # U_N: well below 0.5
-print(gum.integer_budget(F_HZ, DF_HZ, r.distance_um, 0.1))
-print(gum.distance_budget(r.distance_um, F_HZ, 0.1, df_hz=DF_HZ))
+# >>> gum.integer_budget(F_HZ, DF_HZ, r.distance_um, u_phase_deg=0.1).U   # U_N: well below 0.5
+print(gum.integer_budget(F_HZ, DF_HZ, r.distance_um, u_phase_deg=0.1))
+print(gum.distance_budget(F_HZ, DF_HZ, r.distance_um, u_phase_deg=0.1))

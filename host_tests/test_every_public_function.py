@@ -52,7 +52,7 @@ OBJECTS = {
 }
 NON_NEGATIVE = ("_hz", "_um", "_mm_s", "_ps", "_fs", "_ppb", "_ms", "_percent", "_pa", "_ppm")
 WHOLE = ("_hz", "_um", "_mm_s", "_ps", "_fs", "_mdeg", "_ppb", "_ms")
-NONE_MEANS = {("grids", "f")}  # None says something there: no edge found
+NONE_MEANS = {("grids", "f"), ("gum", "df_hz")}  # None says something: no edge found; one phase
 SIGNED = ("x_fs", "offset_mdeg")  # signed by nature: a time from an edge, a phase offset
 FLOATS = ("gum", "air")  # analysis: floats are fine there (DESIGN), finite ones
 SKIP = {  # not for callers' numbers: protocol objects, or pure helpers named for their job

@@ -50,10 +50,14 @@ def test_sound_speed_agrees_to_5_mm_s(single):
 
 def test_budgets_agree_to_1e_5():
     for d in (0.0, 5e6, 1e8):
-        a = gum.distance_budget(F32(d), F32(1.825e9), F32(0.82), F32(1800), F32(1.15e-8)).U
-        b = gum.distance_budget(d, 1.825e9, 0.82, 1800.0, 1.15e-8).U
+        a = gum.distance_budget(
+            F32(1.825e9), None, F32(d), u_phase_deg=F32(0.82), u_f_hz=F32(1800), u_n=F32(1.15e-8)
+        ).U
+        b = gum.distance_budget(1.825e9, None, d, u_phase_deg=0.82, u_f_hz=1800.0, u_n=1.15e-8).U
         assert isinstance(a, np.float32)
         assert abs(a / b - 1) < 1e-5
-        a = gum.integer_budget(F32(1.8e9), F32(2.5e7), F32(d), F32(0.87), F32(1800)).U
-        b = gum.integer_budget(1.8e9, 2.5e7, d, 0.87, 1800.0).U
+        a = gum.integer_budget(
+            F32(1.8e9), F32(2.5e7), F32(d), u_phase_deg=F32(0.87), u_f_hz=F32(1800)
+        ).U
+        b = gum.integer_budget(1.8e9, 2.5e7, d, u_phase_deg=0.87, u_f_hz=1800.0).U
         assert abs(a / b - 1) < 1e-5

@@ -32,7 +32,9 @@ def test_the_distance_budget_is_gtc_s(d_um, f_hz, df_hz, u_deg, u_f, u_n):
     f = ureal(f_hz, u_f, label="f")
     n = ureal(n0, u_n, label="n")
     d = 500 * C0 / (n * f) * (whole + phi / 360)
-    b = gum.distance_budget(d_um, f_hz, u_deg, u_f, u_n, reference=False, speed_mm_s=speed)
+    b = gum.distance_budget(
+        f_hz, None, d_um, u_phase_deg=u_deg, u_f_hz=u_f, u_n=u_n, reference=False, speed_mm_s=speed
+    )
     phase, freq, index = b.contributions
     assert close(phase.u, component(d, phi))
     assert close(freq.u, component(d, f) * d_um / d.x)  # gum takes D as given, GTC computes it
@@ -53,7 +55,9 @@ def test_the_integer_budget_is_gtc_s(d_um, f_hz, df_hz, u_deg, u_f, u_n):
     f = ureal(f_hz, u_f, label="f")
     f2 = ureal(f_hz + df_hz, u_f, label="f'")
     n_est = f / (f2 - f) * (p2 - p1 - dn) - p1
-    b = gum.integer_budget(f_hz, df_hz, d_um, u_deg, u_f, k=2.0, speed_mm_s=speed)
+    b = gum.integer_budget(
+        f_hz, df_hz, d_um, u_phase_deg=u_deg, u_f_hz=u_f, k=2.0, speed_mm_s=speed
+    )
     by_name = {c.name: c.u for c in b.contributions}
     assert close(by_name["phase at f"], component(n_est, p1))
     assert close(by_name["phase at f'"], component(n_est, p2))

@@ -26,7 +26,7 @@ def estimates():
 
 
 def test_predicted_u_n_matches_the_spread_and_the_wrong_fraction():
-    u_n = gum.integer_budget(F, DF, D_UM, U_MDEG / 1000.0).u
+    u_n = gum.integer_budget(F, DF, D_UM, u_phase_deg=U_MDEG / 1000.0).u
     assert abs(u_n - 0.25) < 0.005
     rows = list(estimates())
     errs = [n_est - true_n for true_n, n_est, _ in rows]
@@ -41,8 +41,8 @@ def test_predicted_u_n_matches_the_spread_and_the_wrong_fraction():
 
 def test_the_paper_form_understates_nothing_that_matters_here():
     # eq. (12) as printed and the correlated form both give U_N ~ 0.49 for the paper's set-up.
-    a = gum.integer_budget(F, DF, 5_000_000, 0.87, 1800.0, correlated=False).U
-    b = gum.integer_budget(F, DF, 5_000_000, 0.87, 1800.0).U
+    a = gum.integer_budget(F, DF, 5_000_000, u_phase_deg=0.87, u_f_hz=1800.0, correlated=False).U
+    b = gum.integer_budget(F, DF, 5_000_000, u_phase_deg=0.87, u_f_hz=1800.0).U
     assert 0.48 < a < 0.50
     assert 0.48 < b < 0.50
 

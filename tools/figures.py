@@ -176,7 +176,7 @@ def wrong_n():
     f, df = 1_800_000_000, 25_000_000
     rows = []
     for u_mdeg in range(200, 1301, 100):
-        u_n = gum.integer_budget(f, df, 2_500_000, u_mdeg / 1000).u
+        u_n = gum.integer_budget(f, df, 2_500_000, u_phase_deg=u_mdeg / 1000).u
         predicted = math.erfc(1 / (2 * u_n) / 2**0.5)
         rng = random.Random(u_mdeg)
         wrong = 0
@@ -279,10 +279,18 @@ def budgets():
     for d in range(0, 1_000_000_001, 100_000):
         row = [d]
         for f in PAIRS_HZ:
-            row.append(gum.integer_budget(f, DF_HZ, d, U_PHI_DEG, U_F_HZ).U)
-        row.append(gum.integer_budget(F_HZ, DF_HZ, d, U_PHI_DEG, U_F_HZ, correlated=False).U)
+            row.append(gum.integer_budget(f, DF_HZ, d, u_phase_deg=U_PHI_DEG, u_f_hz=U_F_HZ).U)
+        row.append(
+            gum.integer_budget(
+                F_HZ, DF_HZ, d, u_phase_deg=U_PHI_DEG, u_f_hz=U_F_HZ, correlated=False
+            ).U
+        )
         for f in PAIRS_HZ:
-            row.append(gum.distance_budget(d, f + DF_HZ, U_PHI_DEG, U_F_HZ, U_AIR).U)
+            row.append(
+                gum.distance_budget(
+                    f + DF_HZ, None, d, u_phase_deg=U_PHI_DEG, u_f_hz=U_F_HZ, u_n=U_AIR
+                ).U
+            )
         rows.append(row)
     return tuple(rows)
 
@@ -318,8 +326,10 @@ def budget():
     header, rows = ["distance_um"], []
     for i in range(61):
         d = int(10 ** (5 + i / 15))  # 0.1 m .. 1 km
-        n = gum.integer_budget(F_HZ, DF_HZ, d, U_MEASURED_DEG, U_F_HZ)
-        u = gum.distance_budget(d, F2_HZ, U_MEASURED_DEG, U_F_HZ, U_AIR)
+        n = gum.integer_budget(F_HZ, DF_HZ, d, u_phase_deg=U_MEASURED_DEG, u_f_hz=U_F_HZ)
+        u = gum.distance_budget(
+            F2_HZ, None, d, u_phase_deg=U_MEASURED_DEG, u_f_hz=U_F_HZ, u_n=U_AIR
+        )
         if not rows:
             header += ["U_N " + c.name for c in n.contributions] + ["U_N"]
             header += ["U_D um " + c.name for c in u.contributions] + ["U_D um"]
@@ -353,7 +363,7 @@ def g_fig9():
         d = STAGE_ZERO_UM + pos
         p1, r = reading(d, 9000 + i)
         est = r.coarse_um * F_HZ / (500 * vernier.SPEED_MM_S) - turns(p1)
-        u_n = gum.integer_budget(F_HZ, DF_HZ, d, U_MEASURED_DEG, U_F_HZ).U
+        u_n = gum.integer_budget(F_HZ, DF_HZ, d, u_phase_deg=U_MEASURED_DEG, u_f_hz=U_F_HZ).U
         rows.append([pos / 1000, est, est - u_n, est + u_n, r.n, pulse.count(d, F_HZ)])
     return (G_FIG % 9, "The integer N at each stage position, one pair of noisy phases each, "
             "with +- U_N (k = 2), 1.8 / 1.825 GHz, u_phi = 0.82 deg",
@@ -376,7 +386,9 @@ def stage_sweep(zero_um, positions_um, seed):
             r = reading(d, seed + 1000 * (i + 1) + j)[1]
             if r.n2 == pulse.count(d, F2_HZ) and ref.n2 == n_ref:
                 errs.append(r.distance2_um - ref.distance2_um - pos)
-        u_d = gum.distance_budget(d, F2_HZ, U_MEASURED_DEG, U_F_HZ, U_AIR).U
+        u_d = gum.distance_budget(
+            F2_HZ, None, d, u_phase_deg=U_MEASURED_DEG, u_f_hz=U_F_HZ, u_n=U_AIR
+        ).U
         mean = sum(errs) / len(errs)
         sd = (sum((e - mean) ** 2 for e in errs) / (len(errs) - 1)) ** 0.5
         rows.append([pos / 1000, mean, -u_d, u_d, 2 * sd, 11 - len(errs)])
@@ -473,7 +485,7 @@ def dealias(trials=600):
             pair += gross(r.distance_um, d, f_k)
             joint += gross(multifreq.resolve_many(points, u_phase_mdeg=u).distance_um, d, f_k)
             oracle += gross(ml_oracle(points), d, f_k)
-        u_n = gum.integer_budget(f1, f2 - f1, 2_500_000, u_deg).U
+        u_n = gum.integer_budget(f1, f2 - f1, 2_500_000, u_phase_deg=u_deg).U
         rows.append([u_deg, pair / trials, math.erfc(1 / u_n / 2**0.5), joint / trials,
                      oracle / trials, gum.gross_error_rate(list(THREE_HZ), u_deg)])  # fmt: skip
     return ("De-aliasing", "Wrong integers against the phase noise, targets 0 .. 5 m: the "

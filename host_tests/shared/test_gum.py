@@ -10,47 +10,49 @@ U_N_REF = 2.3e-8 / 2  # the paper's U_n = 2.3e-8 at k = 2, as a standard uncerta
 
 def test_u_d_is_530_um_at_1_825_ghz_with_the_reference():
     # k * sqrt(2) * Lambda * u_phi with u_phi = 0.82 deg (section 7).
-    b = gum.distance_budget(0, 1_825_000_000, 0.82, U_F, U_N_REF)
+    b = gum.distance_budget(1_825_000_000, None, 0, u_phase_deg=0.82, u_f_hz=U_F, u_n=U_N_REF)
     assert 525 < b.U < 535
     assert b.k == 2.0
 
 
 def test_the_reference_is_the_sqrt_2():
-    with_ref = gum.distance_budget(0, 1_825_000_000, 0.82).U
-    without = gum.distance_budget(0, 1_825_000_000, 0.82, reference=False).U
+    with_ref = gum.distance_budget(1_825_000_000, None, 0, u_phase_deg=0.82).U
+    without = gum.distance_budget(1_825_000_000, None, 0, u_phase_deg=0.82, reference=False).U
     assert abs(with_ref / without - 2**0.5) < 1e-9
 
 
 def test_both_phases_together_lower_u_d_by_about_sqrt_2():
-    one = gum.distance_budget(0, 1_800_000_000, 0.87, reference=False).U
-    both = gum.distance_budget(0, 1_800_000_000, 0.87, reference=False, df_hz=25_000_000).U
+    one = gum.distance_budget(1_800_000_000, None, 0, u_phase_deg=0.87, reference=False).U
+    both = gum.distance_budget(1_800_000_000, 25_000_000, 0, u_phase_deg=0.87, reference=False).U
     assert 1.40 < one / both < 1.43
 
 
 def test_u_n_is_0_49_for_the_papers_set_up():
-    b = gum.integer_budget(1_800_000_000, 25_000_000, 5_000_000, 0.87, U_F)
+    b = gum.integer_budget(1_800_000_000, 25_000_000, 5_000_000, u_phase_deg=0.87, u_f_hz=U_F)
     assert 0.48 < b.U < 0.50
     assert b.ok
 
 
 def test_u_n_lists_every_contribution():
-    b = gum.integer_budget(1_800_000_000, 25_000_000, 5_000_000, 0.87, U_F)
+    b = gum.integer_budget(1_800_000_000, 25_000_000, 5_000_000, u_phase_deg=0.87, u_f_hz=U_F)
     names = [c.name for c in b.contributions]
     for word in ("phase at f", "phase at f'", "frequency f (eq. 12)", "frequency f' (eq. 12)"):
         assert word in names
-    paper = gum.integer_budget(1_800_000_000, 25_000_000, 5_000_000, 0.87, U_F, u_df_hz=2546.0)
+    paper = gum.integer_budget(
+        1_800_000_000, 25_000_000, 5_000_000, u_phase_deg=0.87, u_f_hz=U_F, u_df_hz=2546.0
+    )
     assert "step df (eq. 12)" in [c.name for c in paper.contributions]
 
 
 def test_u_n_phase_terms_are_f_over_df_and_f_prime_over_df():
     # N = (f/df)(phi' - dN) - (f'/df) phi: sensitivities 72 and -73 per turn at 1.8 GHz / 25 MHz.
-    b = gum.integer_budget(1_800_000_000, 25_000_000, 0, 0.87)
+    b = gum.integer_budget(1_800_000_000, 25_000_000, 0, u_phase_deg=0.87)
     sens = sorted(c.sensitivity for c in b.contributions if c.name.startswith("phase"))
     assert sens == [-73.0, 72.0]
 
 
 def test_u_n_too_big_is_not_ok():
-    assert not gum.integer_budget(1_800_000_000, 10_000_000, 0, 0.87).ok
+    assert not gum.integer_budget(1_800_000_000, 10_000_000, 0, u_phase_deg=0.87).ok
 
 
 def test_df_max_for_5_m_is_about_30_mhz():
@@ -60,9 +62,13 @@ def test_df_max_for_5_m_is_about_30_mhz():
 def test_relative_u_d_reaches_the_papers_range_at_100_m():
     # 1e-6 .. 1e-5 (section 5, Fig. 7): at 100 m the phase, frequency and index terms give 6e-6;
     # the distance-proportional terms alone (frequency, index) give 2e-6 at any distance.
-    b = gum.distance_budget(100_000_000, 1_825_000_000, 0.82, U_F, U_N_REF)
+    b = gum.distance_budget(
+        1_825_000_000, None, 100_000_000, u_phase_deg=0.82, u_f_hz=U_F, u_n=U_N_REF
+    )
     assert 1e-6 < b.U / 100_000_000 < 1e-5
-    floor = gum.distance_budget(100_000_000, 1_825_000_000, 0.0, U_F, U_N_REF, reference=False)
+    floor = gum.distance_budget(
+        1_825_000_000, None, 100_000_000, u_phase_deg=0.0, u_f_hz=U_F, u_n=U_N_REF, reference=False
+    )
     assert 1e-6 < floor.U / 100_000_000 < 1e-5
 
 
@@ -91,15 +97,25 @@ def test_plan_respects_the_highest_frequency():
 
 
 def test_bad_budget_inputs_are_errors():
-    raises(ValueError, "f_hz", gum.distance_budget, 0, 0, 0.8)
-    raises(ValueError, "u_phase_deg", gum.distance_budget, 0, 1e9, -1)
-    raises(ValueError, "df_hz", gum.integer_budget, 1e9, 2e9, 0, 0.8)
-    raises(ValueError, "k", gum.distance_budget, 0, 1e9, 0.8, k=0)
+    raises(ValueError, "f_hz", gum.distance_budget, 0, None, 0, u_phase_deg=0.8)
+    raises(ValueError, "u_phase_deg", gum.distance_budget, 1e9, None, 0, u_phase_deg=-1)
+    raises(ValueError, "df_hz", gum.integer_budget, 1e9, 2e9, 0, u_phase_deg=0.8)
+    raises(ValueError, "k", gum.distance_budget, 1e9, None, 0, u_phase_deg=0.8, k=0)
     raises(ValueError, "range_um", gum.plan_pair, 0, 0.8, 500)
 
 
 def test_a_string_for_a_number_is_a_value_error():
-    raises(ValueError, "f_hz", gum.integer_budget, "1800000000", 25_000_000, 0, 0.87)
+    raises(ValueError, "f_hz", gum.integer_budget, "1800000000", 25_000_000, 0, u_phase_deg=0.87)
+
+
+def test_both_budgets_take_f_df_and_the_distance_first_and_name_the_rest():
+    # One order for both: f_hz, df_hz (None: one phase, for U_D), distance_um; the phase noise
+    # and the rest by name, so an old positional call is a TypeError, never a silent swap.
+    d = gum.distance_budget(1_825_000_000, None, 5_000_000, u_phase_deg=0.82)
+    n = gum.integer_budget(1_800_000_000, 25_000_000, 5_000_000, u_phase_deg=0.87)
+    assert d.quantity == "D" and n.quantity == "N"
+    raises(TypeError, "", gum.integer_budget, 1_800_000_000, 25_000_000, 5_000_000, 0.87)
+    raises(TypeError, "", gum.distance_budget, 5_000_000, 1_825_000_000, 0.82)
 
 
 def test_the_old_names_still_answer():

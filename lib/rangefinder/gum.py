@@ -74,20 +74,24 @@ def _reference(reference):
         real("reference (True, False or an uncertainty in um)", reference, 0)
 
 
+# Both budgets take f_hz, df_hz and distance_um first, in that order, and the rest by name: the
+# phase noise's unit shows at every call, and a call in the old orders is a TypeError.
 def distance_budget(
-    distance_um,
     f_hz,
+    df_hz,
+    distance_um,
+    *,
     u_phase_deg,
     u_f_hz=0.0,
     u_n=0.0,
     k=2.0,
     reference=True,
-    df_hz=None,
     speed_mm_s=SPEED_MM_S,
 ):
     # eq. (11) for D = Lambda (N + phi), Lambda = c / (2 n f):
     #   dD/dphi = Lambda (per turn), dD/df = -D/f, dD/dn = -D/n.
-    # df_hz: the distance from both phases (least squares over f and f'): the phase term becomes
+    # df_hz None: the distance from the phase at f alone. A df_hz: the distance from both phases
+    # (least squares over f and f' = f + df): the phase term becomes
     #   Lambda u_phi f / sqrt(f^2 + f'^2), about 1/sqrt(2) of one phase's.
     # reference: the distance is measured from a reference position (eq. 13). True: measured by
     #   the same instrument, its phase term counted once more (at the reference the f and n terms
@@ -124,6 +128,7 @@ def integer_budget(
     f_hz,
     df_hz,
     distance_um,
+    *,
     u_phase_deg,
     u_f_hz=0.0,
     u_df_hz=None,
@@ -221,15 +226,13 @@ def plan_pair(
         return p
 
     def u_d(q):
-        b = distance_budget(
-            range_um, q * df, u_phase_deg, u_f_hz, u_n, k, reference, None, speed_mm_s
-        )
+        b = distance_budget(q * df, None, range_um, u_phase_deg=u_phase_deg, u_f_hz=u_f_hz,
+                            u_n=u_n, k=k, reference=reference, speed_mm_s=speed_mm_s)  # fmt: skip
         return b.U
 
     def u_n_at(q):
-        return integer_budget(
-            q * df, df, range_um, u_phase_deg, u_f_hz, None, k, True, speed_mm_s
-        ).U
+        return integer_budget(q * df, df, range_um, u_phase_deg=u_phase_deg, u_f_hz=u_f_hz, k=k,
+                              speed_mm_s=speed_mm_s).U  # fmt: skip
 
     # U_N grows with q = f/df and U_D falls: the largest q with U_N < 0.5, then the smallest q
     # with U_D <= target_U_um. Both searches are binary, so bounded.
