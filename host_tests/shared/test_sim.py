@@ -7,8 +7,21 @@ from rangefinder import pulse, sim, vernier
 
 def test_xorshift32_matches_marsaglias_sequence():
     # Marsaglia (2003), "Xorshift RNGs", shifts (13, 17, 5) from y = 2463534242.
-    r = sim.Rng(2463534242)
+    r = sim.Rng()
+    r.state = 2463534242  # the generator itself, past the seed's scrambling
     assert r.next() == 723471715
+
+
+def test_the_seed_is_scrambled_with_murmur3s_finaliser():
+    # fmix32 of 1 (MurmurHash3): the state that seed 1 starts from.
+    assert sim.Rng(1).state == 0x514E28B7
+
+
+def test_neighbouring_seeds_do_not_start_alike():
+    # The first normal draw of seeds 1..400: mean near 0 (its standard error is sigma/20), where
+    # the unscrambled seeds gave -0.43 sigma.
+    first = [sim.Rng(seed).gauss(1000) for seed in range(1, 401)]
+    assert abs(sum(first) / len(first)) < 150
 
 
 def test_same_seed_same_sequence():

@@ -13,8 +13,14 @@ TURN = 360_000  # millidegrees, as in vernier.py
 
 class Rng:
     # A 32-bit xorshift (Marsaglia 2003): masked to 32 bits, so it is the same on every runtime.
+    # The seed goes through MurmurHash3's 32-bit finaliser first: neighbouring seeds (1, 2, 3, as
+    # Monte Carlo loops give them) would otherwise start alike (seed 1's first output is 270369:
+    # the first gauss() over seeds 1-2000 averaged -0.43 sigma).
     def __init__(self, seed=1):
-        self.state = (seed & 0xFFFFFFFF) or 1
+        x = seed & 0xFFFFFFFF
+        x = ((x ^ (x >> 16)) * 0x85EBCA6B) & 0xFFFFFFFF
+        x = ((x ^ (x >> 13)) * 0xC2B2AE35) & 0xFFFFFFFF
+        self.state = (x ^ (x >> 16)) or 1
 
     def next(self):
         x = self.state
