@@ -319,8 +319,8 @@ def microbit_heap():
         return {}
     p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "microbit.py"), "mem"],
                        capture_output=True, text=True, cwd=ROOT, timeout=300)  # fmt: skip
-    if p.returncode:
-        return {"error": p.stderr[-300:]}
+    if p.returncode:  # a figure the docs would show as an error: stop, and say why
+        raise SystemExit("micro:bit heap not measured: tools/microbit.py mem failed:\n" + p.stderr)
     return {line.split(": ")[0]: int(line.split(": ")[1].split()[0])
             for line in p.stdout.splitlines() if ": " in line}  # fmt: skip
 
