@@ -83,7 +83,15 @@ def test_the_server_serves_only_the_lab_the_package_and_the_port(server):
             assert r.read() == f.read()  # as it is, not a copy
     with urllib.request.urlopen(server + "/" + serve.PORT_DIR + "/micropython.mjs") as r:
         assert r.headers["Content-Type"] == "text/javascript"
-    for path in ("/Makefile", "/.git/config", "/lab/../Makefile", "/wasm/package.json"):
+    for path in (
+        "/Makefile",
+        "/.git/config",
+        "/lab/../Makefile",
+        "/wasm/package.json",
+        "/lab/%2e%2e/.git/config",
+        "/lab/%2E%2E/README.md",
+        "/lib/..%2fMakefile",
+    ):
         with pytest.raises(urllib.error.HTTPError) as e:
             urllib.request.urlopen(server + path)
         assert e.value.code == 404, path
@@ -238,3 +246,19 @@ def test_repl_runs_micropython_against_the_package(page):
     page.fill("#r-code", 'print("ok")')
     page.click("#r-run")
     assert page.inner_text("#r-out").rstrip().endswith("ok")
+
+
+def test_repl_shows_a_last_expressions_value_and_takes_pasted_prompts(page):
+    # As a worksheet shows it: prompts included, a loop, then a bare expression.
+    page.fill("#r-code", ">>> from rangefinder import pulse\n>>> s = pulse.Bisection(50_000_000, "
+              "10_000)\n>>> while not s.done:\n...     s.feed(pulse.count(1_234_567, s.freq_hz))"
+              "\n...\n>>> s.result.lo_um, s.result.hi_um")  # fmt: skip
+    page.click("#r-run")
+    s = pulse.Bisection(50_000_000, 10_000)
+    while not s.done:
+        s.feed(pulse.count(1_234_567, s.freq_hz))
+    r = s.result
+    assert page.inner_text("#r-out").rstrip().endswith(repr((r.lo_um, r.hi_um)))
+    page.fill("#r-code", "s.done")  # one expression, from the names of the run before
+    page.click("#r-run")
+    assert page.inner_text("#r-out").rstrip().endswith("True")

@@ -347,7 +347,7 @@ function runRepl() {
   out.appendChild(text);
   sink = (s) => (text.data += s);
   try {
-    mp.runPython(code);
+    lab.box(code);
   } catch (e) {
     const err = document.createElement("span");
     err.className = "error";

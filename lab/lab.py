@@ -130,3 +130,37 @@ def vernier_lab(distance_um, f_hz, df_hz, noise_mdeg="0", seed="1", speed="light
             "near": {"x": near, "p1": _sawtooth(near, f, s), "p2": _sawtooth(near, f2, s)},
         }
     )
+
+
+# The REPL box: what is typed runs as a script, in one namespace kept from run to run, and a last
+# line that is an expression has its value printed, as at a prompt. Lines pasted from a worksheet
+# keep their ">>> " and "... " prompts: they are dropped.
+_BOX = {"__name__": "__main__"}
+
+
+def _unprompted(code):
+    lines = []
+    for line in code.split("\n"):
+        if line.startswith((">>> ", "... ")):
+            line = line[4:]
+        elif line in (">>>", "..."):
+            line = ""
+        lines.append(line)
+    return "\n".join(lines).rstrip().split("\n")
+
+
+def box(code):
+    lines = _unprompted(code)
+    last = lines[-1]
+    if last and last[0] not in " \t#":
+        try:
+            expr = compile(last, "<box>", "eval")
+        except SyntaxError:
+            expr = None  # a statement, or the end of a longer one
+        if expr is not None:
+            exec("\n".join(lines[:-1]), _BOX)
+            value = eval(expr, _BOX)
+            if value is not None:
+                print(repr(value))
+            return
+    exec("\n".join(lines), _BOX)

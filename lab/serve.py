@@ -33,8 +33,11 @@ class Handler(http.server.SimpleHTTPRequestHandler):
             self.send_header("Location", "/lab/")
             self.end_headers()
             return None
-        # No "..": translate_path drops them anyway, but say no before looking.
-        if not path.startswith(ALLOWED) or "/.." in path:
+        # Judged on the file the path names once decoded and resolved (so "%2e%2e" and links
+        # cannot climb out): it must lie inside one of the allowed folders.
+        real = os.path.realpath(self.translate_path(path))
+        inside = [os.path.join(ROOT, a.strip("/")) for a in ALLOWED]
+        if not any(real == d or real.startswith(d + os.sep) for d in inside):
             self.send_error(404, "the lab serves only lab/, lib/ and the MicroPython port")
             return None
         return super().send_head()
