@@ -132,6 +132,28 @@ def answers(path):
     return {int(n): " ".join(body.split()) for n, body in zip(items[::2], items[1::2])}
 
 
+def vernier_lab_error_table():
+    # {phase error: (N, status)} of examples/microbit/vernier_lab.py's second table, the program
+    # run on CPython with the stripped core beside it, as on the board.
+    import tempfile
+
+    sys.path.insert(0, os.path.join(ROOT, "tools"))
+    import microbit
+
+    program = os.path.join(ROOT, "examples", "microbit", "vernier_lab.py")
+    with open(program) as f:
+        text = f.read()
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, core in microbit.core_for(text).items():
+            with open(os.path.join(tmp, name), "w") as f:
+                f.write(core)
+        env = dict(os.environ, PYTHONPATH=tmp)
+        p = subprocess.run([sys.executable, program], capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr
+    rows = p.stdout.split("error (mdeg)")[1].splitlines()[1:]
+    return {int(r.split()[0]): (int(r.split()[1]), r.split()[3]) for r in rows if r.strip()}
+
+
 def computed_answers():
     # The numbers each answer states, computed by the package: {lab: {question: [text]}}.
     sys.path[:0] = PATHS
@@ -212,12 +234,8 @@ def computed_answers():
         p1, p2 = noisy.phase(1_800_000_000), noisy.phase(1_825_000_000)
         r = vernier.resolve(p1, p2, 1_800_000_000, 25_000_000, u_phase_mdeg=870)
         wrong += r.n != 38
-    table = {}  # the micro:bit program's second table, by the same model
-    for e in (0, 1000, 3000, 5000, 7000, 9000):
-        p1 = (vernier.phase(1_234_567, 1_800_000_000) + e) % vernier.TURN
-        p2 = vernier.phase(1_234_567, 1_825_000_000)
-        table[e] = vernier.resolve(p1, p2, 1_800_000_000, 25_000_000, u_phase_mdeg=300)
-    first_wrong = min(e for e in table if table[e].n != table[0].n)
+    table = vernier_lab_error_table()  # the micro:bit program's second table: (N, status)
+    first_wrong = min(e for e in table if table[e][0] != table[0][0])
     lam = ranges.ambiguity_um(1_800_000_000)
     u50 = gum.integer_budget(1_800_000_000, 50_000_000, 3_000_000, u_phase_deg=0.87, u_f_hz=1800.0)
     out["03-two-phases-vernier.md"] = {
@@ -230,18 +248,18 @@ def computed_answers():
         3: ["U_N = %.3f at 0.87°" % u[0.87].U, "%.2f at 2°" % u[2.0].U],
         4: [
             "From %d mdeg on" % first_wrong,
-            "N is %d instead of %d" % (table[first_wrong].n, table[0].n),
-            "(%d at 9000 mdeg)" % table[9000].n,
+            "N is %d instead of %d" % (table[first_wrong][0], table[0][0]),
+            "(%d at 9000 mdeg)" % table[9000][0],
         ]
         + [
-            "says `%s` at %d and %d mdeg" % (table[a].status, a, b)
+            "says `%s` at %d and %d mdeg" % (table[a][1], a, b)
             for a, b in ((3000, 7000), (5000, 9000))
-            if table[a].status == table[b].status
+            if table[a][1] == table[b][1]
         ],  # fmt: skip
         5: ["%d of 1000" % wrong, "%.1f %%" % (wrong / 10), "%d µm" % lam],
         6: ["to %.2f (at 3 m)" % u50.U, "to %d µm" % ranges.range_um(50_000_000)],
     }
-    assert table[0].n == 14 and len(out["03-two-phases-vernier.md"][4]) == 5
+    assert table[0][0] == 14 and len(out["03-two-phases-vernier.md"][4]) == 5
 
     t = sim.Target(12_000_000, jitter_ps=300, seed=7)
     miss = {}
@@ -269,10 +287,7 @@ def computed_answers():
             "%.1f mm (%d µm)" % (cr_um / 1000, round(cr_um)),
             "u = %d µm with 200" % r200.u_um,
         ],  # fmt: skip
-        5: [
-            "%d wrong without averaging, %d with 16" % (wrong[1], wrong[16]),
-            "to %d mdeg" % (2000 // 4),
-        ],  # fmt: skip
+        5: ["%d wrong without averaging, %d with 16" % (wrong[1], wrong[16])],
     }
     return out
 
