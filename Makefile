@@ -3,6 +3,8 @@
 #            tools/system_deps.sh), then every test tier; non-zero on any failure
 # make microbit  an emulated BBC micro:bit's REPL with the core modules on it
 # make microbit-hex  one ready .hex per classroom program of examples/microbit/, in build/microbit/
+# make figures  the papers' figures again, PNG and CSV in build/figures/
+# make lab   the browser lab, served on http://127.0.0.1:8000/lab/
 
 VENV := .venv
 PY := $(VENV)/bin/python
@@ -64,7 +66,7 @@ figures: $(STAMP)
 	$(PY) tools/figures.py
 
 clean:
-	rm -rf build $(VENV) $(RUN_VENV)
+	rm -rf build $(VENV) $(RUN_VENV) wasm/node_modules tools/microbit_hex/node_modules
 
 # the browser lab (docs/lab.md): the package on MicroPython WebAssembly, served on 127.0.0.1
 LAB_PORT ?= 8000

@@ -9,6 +9,7 @@ import io
 import json
 import os
 import subprocess
+import sys
 import urllib.error
 import urllib.request
 
@@ -19,8 +20,10 @@ from mpremote import mip
 PACKAGES = sorted(
     f for f in os.listdir(ROOT) if f.startswith("package-rf_") and f.endswith(".json")
 )
-with open(os.path.join(ROOT, "pyproject.toml")) as f:
-    SLUG = next(line for line in f if line.startswith("repository =")).split('"')[1]
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import packages  # noqa: E402
+
+SLUG = packages.repository()  # where the library is published, in mip's form (pyproject.toml)
 MICROPYTHON = os.path.join(ROOT, ".venv", "bin", "micropython")
 RAW = "https://raw.githubusercontent.com/%s/" % SLUG[len("github:") :]
 

@@ -17,11 +17,11 @@ def check(path_dirs, tmp_path):
 
 
 def test_a_machine_without_the_packages_gets_one_line_naming_them(tmp_path):
-    p = check([tmp_path], tmp_path)  # an empty PATH: no qemu, node or npm
+    p = check([tmp_path], tmp_path)  # an empty PATH: no qemu, node, npm or chromium
     assert p.returncode == 1
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1
-    for package in ("qemu-system-arm", "nodejs", "npm"):
+    for package in ("qemu-system-arm", "nodejs", "npm", "chromium"):
         assert package in lines[0]
 
 
