@@ -27,5 +27,11 @@ for d_um in (1_000_000, 10_000_000, 50_000_000, 100_000_000, 1_000_000_000):
     b = gum.distance_budget(1_825_000_000, None, d_um, u_phase_deg=0.82, u_f_hz=U_F, u_n=U_N_AIR)
     print("  %7.1f m: U_D = %6.0f um, U_D/D = %.1e" % (d_um / 1e6, b.U, b.U / d_um))
 print()
-print("a plan for 5 m at U_D <= 600 um:", gum.plan_pair(5_000_000, 0.87, 600.0, U_F, U_N_AIR))
-print("and at U_D <= 100 um:", gum.plan_pair(5_000_000, 0.87, 100.0, U_F, U_N_AIR))
+print(
+    "a plan for 5 m at U_D <= 600 um:",
+    gum.plan_pair(5_000_000, 600.0, u_phase_deg=0.87, u_f_hz=U_F, u_n=U_N_AIR),
+)
+print(
+    "and at U_D <= 100 um:",
+    gum.plan_pair(5_000_000, 100.0, u_phase_deg=0.87, u_f_hz=U_F, u_n=U_N_AIR),
+)

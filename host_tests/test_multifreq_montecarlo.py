@@ -107,7 +107,7 @@ def test_the_predicted_gross_error_rate_matches_the_monte_carlo(results):
     from rangefinder import gum
 
     for (freqs, u_deg, _, _), r in zip(ROWS, results):
-        predicted = gum.gross_error_rate(freqs, u_deg)
+        predicted = gum.gross_error_rate(freqs, u_phase_deg=u_deg)
         assert 0.5 * r["gross"] - 0.002 <= predicted <= 2 * r["gross"] + 0.002, (freqs, r)
 
 
@@ -115,8 +115,8 @@ def test_a_planned_third_frequency_on_the_si5351_grid_is_checked_by_the_monte_ca
     from rangefinder import gum, si5351
 
     grid = si5351.Grid()
-    two = gum.plan_frequencies(5_000_000, 2.5, 20_000, grid, count=2)
-    three = gum.plan_frequencies(5_000_000, 2.5, 20_000, grid, count=3)
+    two = gum.plan_frequencies(5_000_000, 20_000, grid, u_phase_deg=2.5, count=2)
+    three = gum.plan_frequencies(5_000_000, 20_000, grid, u_phase_deg=2.5, count=3)
     assert three.U_D_um < two.U_D_um and three.gross_rate <= two.gross_rate
     for p in (two, three):
         assert all(f in grid.near(f) for f in p.freqs_hz)  # exact Si5351 frequencies

@@ -486,8 +486,9 @@ def dealias(trials=600):
             joint += gross(multifreq.resolve_many(points, u_phase_mdeg=u).distance_um, d, f_k)
             oracle += gross(ml_oracle(points), d, f_k)
         u_n = gum.integer_budget(f1, f2 - f1, 2_500_000, u_phase_deg=u_deg).U
+        union = gum.gross_error_rate(list(THREE_HZ), u_phase_deg=u_deg)
         rows.append([u_deg, pair / trials, math.erfc(1 / u_n / 2**0.5), joint / trials,
-                     oracle / trials, gum.gross_error_rate(list(THREE_HZ), u_deg)])  # fmt: skip
+                     oracle / trials, union])  # fmt: skip
     return ("De-aliasing", "Wrong integers against the phase noise, targets 0 .. 5 m: the "
             "Vernier pair 1.8 / 1.825 GHz against the joint ML of 1.8 / 1.825 / 1.9 GHz (%d "
             "each)" % trials, ["u_phi_deg", "pair (Vernier rule)", "pair predicted 2Q(1/U_N)",

@@ -73,7 +73,7 @@ def test_relative_u_d_reaches_the_papers_range_at_100_m():
 
 
 def test_plan_for_5_m_and_600_um_is_near_the_papers_choice():
-    p = gum.plan_pair(5_000_000, 0.87, 600.0, U_F, U_N_REF)
+    p = gum.plan_pair(5_000_000, 600.0, u_phase_deg=0.87, u_f_hz=U_F, u_n=U_N_REF)
     assert p.feasible
     assert p.df_hz <= ranges.max_step_hz(5_000_000)  # D_max covers the range, with a margin
     assert ranges.range_um(p.df_hz) >= 5_000_000 + 2 * 600
@@ -84,14 +84,14 @@ def test_plan_for_5_m_and_600_um_is_near_the_papers_choice():
 
 
 def test_plan_says_why_it_cannot_be_met():
-    p = gum.plan_pair(5_000_000, 0.87, 100.0, U_F, U_N_REF)
+    p = gum.plan_pair(5_000_000, 100.0, u_phase_deg=0.87, u_f_hz=U_F, u_n=U_N_REF)
     assert not p.feasible
     assert "U_N < 0.5" in p.reason
     assert "um" in p.reason
 
 
 def test_plan_respects_the_highest_frequency():
-    p = gum.plan_pair(5_000_000, 0.87, 600.0, U_F, f_max_hz=1_000_000_000)
+    p = gum.plan_pair(5_000_000, 600.0, u_phase_deg=0.87, u_f_hz=U_F, f_max_hz=1_000_000_000)
     assert not p.feasible
     assert "f_max_hz" in p.reason
 
@@ -101,7 +101,7 @@ def test_bad_budget_inputs_are_errors():
     raises(ValueError, "u_phase_deg", gum.distance_budget, 1e9, None, 0, u_phase_deg=-1)
     raises(ValueError, "df_hz", gum.integer_budget, 1e9, 2e9, 0, u_phase_deg=0.8)
     raises(ValueError, "k", gum.distance_budget, 1e9, None, 0, u_phase_deg=0.8, k=0)
-    raises(ValueError, "range_um", gum.plan_pair, 0, 0.8, 500)
+    raises(ValueError, "range_um", gum.plan_pair, 0, 500, u_phase_deg=0.8)
 
 
 def test_a_string_for_a_number_is_a_value_error():
@@ -122,4 +122,7 @@ def test_the_old_names_still_answer():
     # gum.plan and si5351.plan were renamed (three things were called plan); the old names stay.
     from rangefinder import si5351
 
-    assert gum.plan is gum.plan_pair and si5351.plan is si5351.settings
+    assert si5351.plan is si5351.settings
+    old = gum.plan(5_000_000, 0.87, 600.0, U_F, U_N_REF)  # in plan_pair's order before 0.2
+    new = gum.plan_pair(5_000_000, 600.0, u_phase_deg=0.87, u_f_hz=U_F, u_n=U_N_REF)
+    assert (old.f_hz, old.df_hz) == (new.f_hz, new.df_hz)

@@ -74,8 +74,9 @@ def _reference(reference):
         real("reference (True, False or an uncertainty in um)", reference, 0)
 
 
-# Both budgets take f_hz, df_hz and distance_um first, in that order, and the rest by name: the
-# phase noise's unit shows at every call, and a call in the old orders is a TypeError.
+# Both budgets take f_hz, df_hz and distance_um first, in that order, and the rest by name. Every
+# function here takes the phase noise by name (u_phase_deg=...): its unit shows at every call,
+# and a call in the old orders is a TypeError, not a silent swap.
 def distance_budget(
     f_hz,
     df_hz,
@@ -194,8 +195,9 @@ class Plan:
 
 def plan_pair(
     range_um,
-    u_phase_deg,
     target_U_um,
+    *,
+    u_phase_deg,
     u_f_hz=0.0,
     u_n=0.0,
     k=2.0,
@@ -278,7 +280,15 @@ def plan_pair(
     return p
 
 
-plan = plan_pair  # its name before 0.2: deprecated (the module plan and si5351.plan are others)
+def plan(range_um, u_phase_deg, target_U_um, *args, **kwargs):
+    # plan_pair's name before 0.2, in its order then: deprecated (the module plan and
+    # si5351.plan are other things).
+    return plan_pair(
+        range_um,
+        target_U_um,
+        u_phase_deg=u_phase_deg,
+        **dict(zip(("u_f_hz", "u_n", "k", "f_max_hz", "reference", "speed_mm_s"), args), **kwargs),
+    )
 
 
 def _q(x):
@@ -286,7 +296,7 @@ def _q(x):
     return 0.5 * math.erfc(x / 2**0.5)
 
 
-def gross_error_rate(freqs_hz, u_phase_deg, window_candidates=None):
+def gross_error_rate(freqs_hz, *, u_phase_deg, window_candidates=None):
     # The predicted rate at which multifreq.resolve_many picks a wrong integer (a gross error) for
     # phases of standard uncertainty u_phase_deg: the union bound over every wrong candidate
     # m0 + delta of the pairwise error probability. With a_i = delta f_i / f_K wrapped to half a
@@ -328,7 +338,7 @@ class FrequencyPlan:
         )
 
 
-def plan_frequencies(range_um, u_phase_deg, target_U_um, grid, count=3, k=2.0,
+def plan_frequencies(range_um, target_U_um, grid, *, u_phase_deg, count=3, k=2.0,
                      speed_mm_s=SPEED_MM_S, max_gross_rate=1e-3):  # fmt: skip
     # Two, three or four frequencies of `grid` (anything with near(freq_hz), as si5351.Grid) for
     # multifreq.resolve_many over range_um: the top of the grid for the finest (U_D of the least
@@ -359,7 +369,7 @@ def plan_frequencies(range_um, u_phase_deg, target_U_um, grid, count=3, k=2.0,
             f = _on_grid(grid, f_k - s_i, f_k)
             if f is None or f in freqs:
                 continue
-            rate = gross_error_rate(freqs + [f], u_phase_deg)
+            rate = gross_error_rate(freqs + [f], u_phase_deg=u_phase_deg)
             if best is None or rate < best[0]:
                 best = (rate, f)
         if best is None:
@@ -369,7 +379,7 @@ def plan_frequencies(range_um, u_phase_deg, target_U_um, grid, count=3, k=2.0,
     p.freqs_hz = sorted(freqs)
     sum_f2 = sum(f * f for f in freqs)
     p.U_D_um = k * 500.0 * speed_mm_s * u_phase_deg / (360.0 * sum_f2**0.5)
-    p.gross_rate = gross_error_rate(freqs, u_phase_deg)
+    p.gross_rate = gross_error_rate(freqs, u_phase_deg=u_phase_deg)
     p.feasible = p.U_D_um <= target_U_um and p.gross_rate <= max_gross_rate
     return p
 
