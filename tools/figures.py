@@ -572,11 +572,16 @@ def write(fig, out_dir):
     )
     x = [r[0] for r in rows]
     for ax, (wanted, unit, yscale) in zip(axes[:, 0], panels):
-        for col in columns(header, wanted):
+        for n, col in enumerate(columns(header, wanted)):
             i = header.index(col)
             pts = [(a, r[i]) for a, r in zip(x, rows) if r[i] is not None]
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], style.get("fmt", "-"), label=col,
-                    markersize=3)  # fmt: skip
+            # A dash pattern of its own per line: curves that coincide (f and f' terms, the two
+            # laws' bounds at 100 %) still show each.
+            dashes = ("-", "--", ":", "-.")[n % 4]
+            marker = style.get("fmt", "-").replace("-", "") or None
+            width = 2.0 if n % 2 == 0 else 1.2
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], marker=marker, label=col,
+                    markersize=3, linestyle=dashes, linewidth=width)  # fmt: skip
         ax.set_yscale(yscale)
         ax.set_ylabel(unit)
         ax.legend(fontsize=7)
