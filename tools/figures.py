@@ -36,13 +36,6 @@ MHZ = 1_000_000
 D_MAX_UM = 20_000_000  # the paper's maximum distance for Figs. 14-17
 
 
-def mixed(i):
-    # A seed for sim.Target from a run's index, multiplied by Knuth's odd constant: the xorshift
-    # of sim.Rng starts poorly mixed, so neighbouring seeds' first draws are alike (the first
-    # gauss of seeds 1 .. 2000 averages -0.43 sigma); spread seeds give independent runs.
-    return (i * 2654435761) % 2**32 or 1
-
-
 def counts_at(d_um, f0_hz):
     return pulse.count(d_um, f0_hz)
 
@@ -183,7 +176,7 @@ def wrong_n():
         trials = 1500
         for i in range(trials):
             d = rng.randint(100_000, 5_800_000)
-            t = sim.Target(d, phase_noise_mdeg=u_mdeg, seed=mixed(i + 1))
+            t = sim.Target(d, phase_noise_mdeg=u_mdeg, seed=i + 1)
             r = vernier.resolve(t.phase(f), t.phase(f + df), f, df, u_phase_mdeg=u_mdeg)
             wrong += gross(r.distance_um, d, f + df)
         rows.append([2 * u_n, wrong / trials, predicted])
@@ -345,7 +338,7 @@ U_MEASURED_MDEG = round(U_MEASURED_DEG * 1000)  # the measuring path's unit
 def reading(d_um, seed):
     # One measurement of the experiments: a pair of phases of a target at d_um with the
     # measured phase noise (sim.Target), resolved by the Vernier rule (eq. 9).
-    t = sim.Target(d_um, phase_noise_mdeg=U_MEASURED_MDEG, seed=mixed(seed))
+    t = sim.Target(d_um, phase_noise_mdeg=U_MEASURED_MDEG, seed=seed)
     p1 = t.phase(F_HZ)
     r = vernier.resolve(p1, t.phase(F2_HZ), F_HZ, DF_HZ, u_phase_mdeg=U_MEASURED_MDEG)
     return p1, r
@@ -442,7 +435,7 @@ def jitter_shots(targets=100):
         for kind, cr in (("uniform", 1.0), ("gauss", 1.2533)):
             inb = u2 = sq = used = 0
             for i, d in enumerate(ds):
-                t = sim.Target(d, jitter_ps=JITTER_PS, jitter=kind, seed=mixed(i + 1))
+                t = sim.Target(d, jitter_ps=JITTER_PS, jitter=kind, seed=i + 1)
                 r = run.measure(t.count, 50 * MHZ, 30_000, jitter_ps=JITTER_PS, jitter=kind,
                                 shots=shots)  # fmt: skip
                 inb += r.lo_um <= d <= r.hi_um
@@ -479,7 +472,7 @@ def dealias(trials=600):
         pair = joint = oracle = 0
         for i in range(trials):
             d = rng.randint(0, 5_000_000)
-            t = sim.Target(d, phase_noise_mdeg=u, seed=mixed(i + 1))
+            t = sim.Target(d, phase_noise_mdeg=u, seed=i + 1)
             points = [(f, t.phase(f)) for f in THREE_HZ]
             r = vernier.resolve(points[0][1], points[1][1], f1, f2 - f1, u_phase_mdeg=u)
             pair += gross(r.distance_um, d, f_k)
