@@ -341,7 +341,9 @@ function runRepl() {
   echo.className = "echo";
   // Shown as typed at a prompt: ">>> " on the first line, "... " on the rest.
   const lines = code.replace(/\n$/, "").split("\n");
-  echo.textContent = lines.map((l, i) => (i ? "... " : ">>> ") + l).join("\n") + "\n";
+  // Lines pasted with their own prompts keep just one.
+  const bare = lines.map((l) => l.replace(/^(>>>|\.\.\.)( |$)/, ""));
+  echo.textContent = bare.map((l, i) => (i ? "... " : ">>> ") + l).join("\n") + "\n";
   out.appendChild(echo);
   const text = document.createTextNode("");
   out.appendChild(text);
