@@ -37,6 +37,20 @@ def on_cpython(program, tmp_path):
     return p.stdout
 
 
+@pytest.mark.parametrize(
+    "program, core",
+    [
+        ("import pulse\n", ["interval.py", "pulse.py"]),  # and what pulse.py imports
+        ("from pulse import Bisection\n", ["interval.py", "pulse.py"]),
+        ("import gc\nimport vernier, pulse\n", ["interval.py", "pulse.py", "vernier.py"]),
+        ("import vernier\n", ["vernier.py"]),
+        ("print(1)\n", []),
+    ],
+)
+def test_a_hex_gets_the_core_modules_its_program_imports(program, core):
+    assert sorted(microbit.core_for(program)) == core
+
+
 def test_there_are_the_bisection_and_the_vernier_labs():
     assert [os.path.basename(p) for p in PROGRAMS] == ["bisection_lab.py", "vernier_lab.py"]
 

@@ -18,7 +18,7 @@ paced, code goes as a string that the board checks before it runs it, values com
 checksum, call() arguments are echoed, files are read back, and whatever fails a check is
 retried (after re-entering the raw REPL). An exception on the board is a BoardError.
 
-Needs the Debian packages qemu-system-arm and firmware-microbit-micropython (.ci/run installs
+Needs the Debian packages qemu-system-arm and firmware-microbit-micropython (make test installs
 them).
 """
 
@@ -44,7 +44,7 @@ QEMU = "qemu-system-arm"
 CORE = ("interval.py", "pulse.py", "vernier.py")  # from lib/rangefinder/, put as flat files
 CHUNK = 200  # characters of file text per raw-REPL exec
 RAW_BANNER = b"raw REPL; CTRL-B to exit\r\n>"
-APT_HINT = "apt-get install qemu-system-arm firmware-microbit-micropython (.ci/run does it)"
+APT_HINT = "apt-get install qemu-system-arm firmware-microbit-micropython (tools/system_deps.sh)"
 
 
 HEX_TOOL = os.path.join(HERE, "microbit_hex")  # @microbit/microbit-fs, pinned in its lockfile
@@ -69,11 +69,24 @@ def stripped_core():
     return out
 
 
+def imported(text):
+    # The modules a program's import statements name ("import a, b", "from a import x").
+    names = set()
+    for m in re.finditer(r"^\s*(?:import[ \t]+([\w \t,]+)|from\s+(\w+)\s+import\b)", text, re.M):
+        names |= {n.split()[0] for n in (m.group(1) or m.group(2)).split(",") if n.strip()}
+    return names
+
+
 def core_for(program_text):
-    # The stripped core modules a program needs: those it imports, and what they import.
-    needs = {"interval.py"} if re.search(r"^import pulse\b", program_text, re.M) else set()
-    needs |= {name for name in CORE if re.search(r"^import %s\b" % name[:-3], program_text, re.M)}
-    return {name: text for name, text in stripped_core().items() if name in needs}
+    # The stripped core modules a program needs: those it imports, and those they import.
+    core = stripped_core()
+    needs, todo = set(), imported(program_text)
+    while todo:
+        name = todo.pop() + ".py"
+        if name in core and name not in needs:
+            needs.add(name)
+            todo |= imported(core[name])
+    return {name: text for name, text in core.items() if name in needs}
 
 
 def build_hex(program, out_dir=HEX_DIR, firmware=FIRMWARE):
@@ -491,16 +504,15 @@ def main(argv):
             elif argv[1] == "mem":
                 mb.run("import gc")
                 print("free after a soft reset: %d B" % mb.mem_free())
-                for name in CORE:
+                taught = ("pulse", "vernier")  # what a program imports (pulse takes interval)
+                for name in taught:
                     mb.soft_reset()
-                    mb.load(name[:-3])
-                    print("free after import %s alone: %d B" % (name[:-3], mb.mem_free()))
+                    mb.load(name)
+                    print("free after import %s alone: %d B" % (name, mb.mem_free()))
                 mb.soft_reset()
-                mb.run("import gc")
-                for name in CORE:
-                    mb.load(name[:-3])
-                print("free after import %s: %d B" % (", ".join(n[:-3] for n in CORE),
-                                                      mb.mem_free()))  # fmt: skip
+                for name in taught:
+                    mb.load(name)
+                print("free after import %s: %d B" % (", ".join(taught), mb.mem_free()))
             else:
                 mb.port.write(b"\x02")  # back to the friendly REPL
                 mb.port.close()

@@ -5,7 +5,8 @@
 # little more; the difference of the two phases counts the whole half-wavelengths N, like the
 # Vernier scale of a calliper (Goncalves et al.). Noise in the phases can make N wrong.
 #
-# Needs vernier.py on the micro:bit. Run it and read the table on the serial console.
+# Needs vernier.py on the micro:bit (make microbit-hex puts it in its .hex). Run it and read
+# the table on the serial console.
 import vernier
 
 F_HZ = 1800000000  # 1.8 GHz
