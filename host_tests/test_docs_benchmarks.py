@@ -1,5 +1,6 @@
 """docs/benchmarks.md holds what make bench printed: the tables that do not depend on the
-machine are made again here, and every row of them must be on the page as it is."""
+machine are made again here, and every row of them must be on the page as it is; so must the
+.mpy sizes (the pinned mpy-cross, with the source name inside the repository)."""
 
 import contextlib
 import io
@@ -16,11 +17,14 @@ def test_the_machine_independent_tables_are_what_the_code_prints():
     out = {"shots": bench.shots_table(), "sets": bench.sets_table(),
            "jitter": bench.jitter_table(), "dither_set": bench.dither_on_a_set(),
            "multifreq": bench.multifreq_table(),
-           "float32": bench.float32_vernier(), "microbit": {}, "sizes": []}  # fmt: skip
+           "float32": bench.float32_vernier(), "microbit": {},
+           "sizes": [{"module": m, "source": a, "stripped": b, "mpy": c}
+                     for m, a, b, c in bench.sizes()]}  # fmt: skip
     text = io.StringIO()
     with contextlib.redirect_stdout(text):
         bench.report(out)
-    rows = [line for line in text.getvalue().splitlines() if line.startswith("|")]
+    rows = [line for line in text.getvalue().splitlines()
+            if line.startswith(("|", ".mpy sizes:"))]  # fmt: skip
     assert len(rows) > 60
     with open(os.path.join(ROOT, "docs", "benchmarks.md")) as f:
         page = f.read().splitlines()
