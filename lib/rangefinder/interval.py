@@ -9,10 +9,9 @@
 #
 # This module imports nothing, and pulse.py only this one, so the two can be copied alone onto a
 # board with a flat file system (the micro:bit). Two modules rather than one: the micro:bit
-# compiles each on import, in RAM about 2.8 times its source, and pulse.py is compiled first,
-# with less of the heap taken, so it is the larger. The halves fit beside a classroom program
-# where the whole did not (host_tests/test_microbit.py). Keep both small
-# (host_tests/test_mpy_cross.py).
+# compiles each on import, in RAM about 2.8 times its source, and this split is the one measured
+# to run the 44-line bisection lab where the whole did not (host_tests/test_microbit_programs.py).
+# Keep both small (host_tests/test_mpy_cross.py).
 
 SPEED_MM_S = 299711535885  # light in standard air: c / 1.00027
 

@@ -9,9 +9,9 @@
 
 import gc
 
-# The micro:bit compiled this module a moment ago: its parse tree is garbage now. Collected before
-# interval.py is compiled, it leaves that compile an unfragmented heap (a 44-line classroom
-# program failed there with a MemoryError without it; host_tests/test_microbit_programs.py).
+# On the micro:bit, a collection here, before interval.py is compiled, frees what the compiles so
+# far left behind: the 44-line bisection lab failed in that compile (a MemoryError) without it
+# and runs with it (host_tests/test_microbit_programs.py). Elsewhere it only costs a moment.
 gc.collect()
 
 from .interval import COARSE, INCONSISTENT, OK, SPEED_MM_S, Result, count, positive  # noqa: E402, F401
