@@ -325,6 +325,18 @@ def microbit_heap():
             for line in p.stdout.splitlines() if ": " in line}  # fmt: skip
 
 
+def microbit_fit():
+    # The longest classroom programs that still run beside the core, as shipped and as one
+    # import-free module (tools/microbit.py fit); [] where the emulator is not installed.
+    if not shutil.which("qemu-system-arm"):
+        return []
+    p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "microbit.py"), "fit"],
+                       capture_output=True, text=True, cwd=ROOT, timeout=900)  # fmt: skip
+    if p.returncode:
+        raise SystemExit("micro:bit fit not measured: tools/microbit.py fit failed:\n" + p.stderr)
+    return p.stdout.splitlines()
+
+
 def main():
     out = {"shots": shots_table(), "sets": sets_table(), "jitter": jitter_table(),
            "dither_set": dither_on_a_set(), "multifreq": multifreq_table(),
@@ -335,6 +347,7 @@ def main():
     if os.path.exists(wasm_runner) and os.path.isdir(os.path.join(ROOT, "wasm", "node_modules")):
         out["wasm"] = micropython_figures(["node", wasm_runner])
     out["microbit"] = microbit_heap()
+    out["microbit_fit"] = microbit_fit()
     out["sizes"] = [{"module": m, "source": a, "stripped": b, "mpy": c} for m, a, b, c in sizes()]
     os.makedirs(os.path.join(ROOT, "build"), exist_ok=True)
     with open(os.path.join(ROOT, "build", "bench.json"), "w") as f:
@@ -480,6 +493,8 @@ def report(out):
               + ", ".join("%s %s B" % kv for kv in out["microbit"].items()))  # fmt: skip
     else:
         print("\nmicro:bit: not measured (qemu-system-arm not installed)")
+    for line in out.get("microbit_fit", []):
+        print("  " + line)
     print("\n.mpy sizes: " + ", ".join("%s %d B" % (os.path.basename(r["module"]), r["mpy"])
                                       for r in out["sizes"]))  # fmt: skip
     print("\n(written to build/bench.json)")

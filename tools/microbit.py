@@ -9,6 +9,8 @@ of those names (the micro:bit has no directories).
                                            one ready .hex per classroom program (default: those
                                            of examples/microbit/) in build/microbit/: the
                                            firmware, the stripped core and the program as main.py
+    python tools/microbit.py fit           the longest classroom programs that still run beside
+                                           the core, as shipped and as one import-free module
 
 `Microbit` is what host_tests/test_microbit.py uses: it starts QEMU with the serial port on a
 pty, talks to MicroPython's raw REPL through pyserial, uploads files in chunks of about 200 bytes
@@ -89,9 +91,10 @@ def core_for(program_text):
     return {name: text for name, text in core.items() if name in needs}
 
 
-def build_hex(program, out_dir=HEX_DIR, firmware=FIRMWARE):
+def build_hex(program, out_dir=HEX_DIR, firmware=FIRMWARE, core=None):
     # program.py -> out_dir/program.hex: the firmware with the program as main.py and the core
-    # modules it needs, by @microbit/microbit-fs (npm ci in tools/microbit_hex/ the first time).
+    # modules it needs (or the {flat name: text} given as core), by @microbit/microbit-fs (npm ci
+    # in tools/microbit_hex/ the first time).
     node, npm = shutil.which("node"), shutil.which("npm")
     if node is None or npm is None:
         raise BoardError("micro:bit .hex: needs node and npm (apt-get install nodejs npm)")
@@ -105,11 +108,11 @@ def build_hex(program, out_dir=HEX_DIR, firmware=FIRMWARE):
         text = f.read()
     name = os.path.splitext(os.path.basename(program))[0]
     specs = ["main.py=" + os.path.abspath(program)]
-    for core, core_text in core_for(text).items():
-        path = os.path.join(out_dir, core)
+    for flat, flat_text in (core_for(text) if core is None else core).items():
+        path = os.path.join(out_dir, flat)
         with open(path, "w") as f:
-            f.write(core_text)
-        specs.append(core + "=" + path)
+            f.write(flat_text)
+        specs.append(flat + "=" + path)
     out = os.path.join(out_dir, name + ".hex")
     p = subprocess.run([node, os.path.join(HEX_TOOL, "hex.mjs"), firmware, out] + specs,
                        capture_output=True, text=True)  # fmt: skip
@@ -139,6 +142,8 @@ def boot(hex_path, timeout=60, qemu=QEMU, then=None):
                 text = log.read().decode("utf-8", "replace").replace("\r\n", "\n")
                 if text.count(marker) >= start:
                     return text
+                if start == 1 and re.search(r"^\w+Error\b.*\n", text, re.M):
+                    break  # main.py failed, and the board may have no heap left for a prompt
             raise BoardError(
                 "micro:bit: %s: no prompt within %d s:\n%s" % (hex_path, timeout, text)
             )
@@ -157,6 +162,78 @@ def boot(hex_path, timeout=60, qemu=QEMU, then=None):
         finally:
             os.kill(proc.pid, signal.SIGTERM)
             proc.wait(5)
+
+
+# `fit`: how long a classroom program may grow beside the core. A program of the bisection lab's
+# kind (the lab itself, then one more plain line at a time) and a short one that imports both
+# core modules; beside the core as shipped, the same core as one import-free pulse.py (what
+# DESIGN.md's rule asks for), the other layout measured.
+FIT_BOTH = """import pulse
+import vernier
+s = pulse.Bisection(50000000, 10000)
+while not s.done:
+    s.feed(pulse.count(1234567, s.freq_hz))
+r = vernier.resolve(vernier.phase(1234567, 1800000000), vernier.phase(1234567, 1825000000),
+                    1800000000, 25000000)
+print(s.result.distance_um, r.distance_um)
+"""
+
+
+def one_module_core():
+    # interval.py and pulse.py as one import-free pulse.py.
+    core = stripped_core()
+    keep = [line for line in core["pulse.py"].splitlines(True)
+            if not line.startswith(("import gc", "gc.collect", "from interval"))]  # fmt: skip
+    return {"pulse.py": core["interval.py"] + "".join(keep), "vernier.py": core["vernier.py"]}
+
+
+def runs(text, core, work):
+    # Whether the program runs to its end on the emulated board (a MemoryError is a no).
+    path = os.path.join(work, "fit.py")
+    with open(path, "w") as f:
+        f.write(text)
+    try:
+        return "Error" not in boot(build_hex(path, out_dir=work, core=core), timeout=30)
+    except BoardError as e:
+        if "MemoryError" in str(e):
+            return False
+        raise
+
+
+def longest(base, core, work, most=40):
+    # The most lines base + plain lines ("print('note', k)") reaches while it still runs, by
+    # bisection over the number added (fewer lines never need more heap); None if base fails.
+    def program(k):
+        return base + "".join("print('note', %d)\n" % i for i in range(k))
+
+    if not runs(program(0), core, work):
+        return None
+    lo, hi = 0, most + 1  # program(lo) runs; program(hi) is assumed not to
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        lo, hi = (mid, hi) if runs(program(mid), core, work) else (lo, mid)
+    return len(program(lo).splitlines())
+
+
+def fit():
+    with open(os.path.join(PROGRAMS, "bisection_lab.py")) as f:
+        lab = f.read()
+    kinds = (("a program of the bisection lab's kind (imports pulse)", lab, 60),
+             ("a program that imports both core modules", FIT_BOTH, 30))  # fmt: skip
+    with tempfile.TemporaryDirectory() as work:
+        for what, base, goal in kinds:
+            needs = core_for(base)
+            for layout, core in (
+                ("as shipped", stripped_core()),
+                ("as one pulse.py", one_module_core()),
+            ):
+                n = longest(base, {k: v for k, v in core.items() if k in needs}, work)
+                got = (
+                    "%d lines run" % n
+                    if n
+                    else "none runs (%d lines tried)" % len(base.splitlines())
+                )
+                print("%s, core %s: %s; the goal: %d lines" % (what, layout, got, goal))
 
 
 def checksum(text):
@@ -487,6 +564,13 @@ def main(argv):
         try:
             for program in programs:
                 print(os.path.relpath(build_hex(program), ROOT))
+        except BoardError as e:
+            print(e, file=sys.stderr)
+            return 1
+        return 0
+    if len(argv) >= 2 and argv[1] == "fit":
+        try:
+            fit()
         except BoardError as e:
             print(e, file=sys.stderr)
             return 1
