@@ -440,6 +440,18 @@ class Microbit:
             print(">>> %s\n%s%s" % (code, out, err), file=sys.stderr)
         return out, err
 
+    def _retried(self, once):
+        # once(last) for each try, last True on the final one: what it returns, or, where it
+        # raises Garbled, another try after re-entering the raw REPL (the last Garbled is raised).
+        for attempt in range(self.tries):
+            try:
+                return once(attempt == self.tries - 1)
+            except Garbled as e:
+                if attempt == self.tries - 1:
+                    raise
+                self._garbled(e)
+                self.raw()
+
     def run(self, code, timeout=20):
         # Run code; return what it printed. An exception there is a BoardError with its traceback.
         # Bytes lost on the way in can turn code into other code (a dropped run of characters
@@ -447,18 +459,14 @@ class Microbit:
         # checksum) before it runs it; only then it prints "#v". Anything else is retried.
         n, total = checksum(code)
         wrapped = _VERIFY % (code, n, total)
-        for attempt in range(self.tries):
-            try:
-                out, err = self.exec_raw(wrapped, timeout)
-                if out.startswith("#v\n"):
-                    out = out[3:]
-                    break
-                raise Garbled("code not received as sent: %r" % (out + err)[-300:])
-            except Garbled as e:
-                if attempt == self.tries - 1:
-                    raise
-                self._garbled(e)
-                self.raw()
+
+        def once(last):
+            out, err = self.exec_raw(wrapped, timeout)
+            if out.startswith("#v\n"):
+                return out[3:], err
+            raise Garbled("code not received as sent: %r" % (out + err)[-300:])
+
+        out, err = self._retried(once)
         if err:
             raise BoardError("on the micro:bit:\n%s\n%s%s" % (code[:500], out, err))
         return out
@@ -470,20 +478,17 @@ class Microbit:
         # ("RuntimeError: maximum recursion depth exceeded" inside it when wrapped). A byte lost
         # on the way in gives an error, or a different result: call() guards against that.
         code = "%s_v=%s\n%sprint(_v)\nprint('#%%d#%%d'%%(_n,_s))\n" % (setup, expr, _SUM)
-        for attempt in range(self.tries):
-            try:
-                out, err = self.exec_raw(code, timeout)
-                m = re.fullmatch(r"(.*)\n#(\d+)#(\d+)\n", out, re.S)
-                if not err and m and checksum(m.group(1)) == (int(m.group(2)), int(m.group(3))):
-                    return m.group(1)
-                if err and attempt == self.tries - 1:
-                    raise BoardError("on the micro:bit:\n%s\n%s%s" % (code[:500], out, err))
-                raise Garbled("value of %s: reply %r fails its check" % (expr, (out + err)[-300:]))
-            except Garbled as e:
-                if attempt == self.tries - 1:
-                    raise
-                self._garbled(e)
-                self.raw()
+
+        def once(last):
+            out, err = self.exec_raw(code, timeout)
+            m = re.fullmatch(r"(.*)\n#(\d+)#(\d+)\n", out, re.S)
+            if not err and m and checksum(m.group(1)) == (int(m.group(2)), int(m.group(3))):
+                return m.group(1)
+            if err and last:
+                raise BoardError("on the micro:bit:\n%s\n%s%s" % (code[:500], out, err))
+            raise Garbled("value of %s: reply %r fails its check" % (expr, (out + err)[-300:]))
+
+        return self._retried(once)
 
     def call(self, fn, *args, timeout=20):
         # fn(*args) on the board, for int args, where it gives a str. The board echoes the
@@ -504,37 +509,31 @@ class Microbit:
         # the module's name printed back; a garbled import (ImportError, SyntaxError, NameError)
         # is retried, a MemoryError or RuntimeError is the board's answer.
         code = "import %s\nprint(%s.__name__)" % (name, name)
-        for attempt in range(self.tries):
-            try:
-                out, err = self.exec_raw(code)
-                if not err and out == name + "\n":
-                    return
-                if "MemoryError" in err or "RuntimeError" in err or attempt == self.tries - 1:
-                    raise BoardError("on the micro:bit:\nimport %s\n%s%s" % (name, out, err))
-                raise Garbled("import %s: %r" % (name, (out + err)[-300:]))
-            except Garbled as e:
-                if attempt == self.tries - 1:
-                    raise
-                self._garbled(e)
-                self.raw()
+
+        def once(last):
+            out, err = self.exec_raw(code)
+            if not err and out == name + "\n":
+                return
+            if "MemoryError" in err or "RuntimeError" in err or last:
+                raise BoardError("on the micro:bit:\nimport %s\n%s%s" % (name, out, err))
+            raise Garbled("import %s: %r" % (name, (out + err)[-300:]))
+
+        self._retried(once)
 
     def mem_free(self):
         # gc.mem_free() after a collection, by a short unwrapped exec that leaves little on the
         # heap while it measures (run()'s check would keep about 900 B alive). The number comes
         # twice, as a check.
         code = "import gc\ngc.collect()\n_m=gc.mem_free()\nprint('%d#%d'%(_m,_m))"
-        for attempt in range(self.tries):
-            try:
-                out, err = self.exec_raw(code)
-                m = re.fullmatch(r"(\d+)#(\d+)\n", out)
-                if not err and m and m.group(1) == m.group(2):
-                    return int(m.group(1))
-                raise Garbled("mem_free: %r" % (out + err)[-300:])
-            except Garbled as e:
-                if attempt == self.tries - 1:
-                    raise
-                self._garbled(e)
-                self.raw()
+
+        def once(last):
+            out, err = self.exec_raw(code)
+            m = re.fullmatch(r"(\d+)#(\d+)\n", out)
+            if not err and m and m.group(1) == m.group(2):
+                return int(m.group(1))
+            raise Garbled("mem_free: %r" % (out + err)[-300:])
+
+        return self._retried(once)
 
     # --- files -----------------------------------------------------------------------------------
 
