@@ -312,29 +312,30 @@ def micropython_figures(command):
     return {k: float(v) for k, v in (kv.split("=") for kv in p.stdout.split())}
 
 
-def microbit_heap():
-    # The micro:bit's heap free after a soft reset and after importing the core, by
-    # tools/microbit.py in QEMU; {} where the emulator is not installed.
+def microbit(command):
+    # What `tools/microbit.py COMMAND` prints (the emulated board, QEMU), as lines; None where
+    # the emulator is not installed. A failure stops make bench: the docs would show an error.
     if not shutil.which("qemu-system-arm"):
-        return {}
-    p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "microbit.py"), "mem"],
-                       capture_output=True, text=True, cwd=ROOT, timeout=300)  # fmt: skip
-    if p.returncode:  # a figure the docs would show as an error: stop, and say why
-        raise SystemExit("micro:bit heap not measured: tools/microbit.py mem failed:\n" + p.stderr)
+        return None
+    p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "microbit.py"), command],
+                       capture_output=True, text=True, cwd=ROOT, timeout=900)  # fmt: skip
+    if p.returncode:
+        raise SystemExit("micro:bit not measured: tools/microbit.py %s failed:\n%s"
+                         % (command, p.stderr))  # fmt: skip
+    return p.stdout.splitlines()
+
+
+def microbit_heap():
+    # The heap free after a soft reset and after importing the core; {} without the emulator.
+    lines = microbit("mem") or []
     return {line.split(": ")[0]: int(line.split(": ")[1].split()[0])
-            for line in p.stdout.splitlines() if ": " in line}  # fmt: skip
+            for line in lines if ": " in line}  # fmt: skip
 
 
 def microbit_fit():
     # The longest classroom programs that still run beside the core, as shipped and as one
-    # import-free module (tools/microbit.py fit); [] where the emulator is not installed.
-    if not shutil.which("qemu-system-arm"):
-        return []
-    p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "microbit.py"), "fit"],
-                       capture_output=True, text=True, cwd=ROOT, timeout=900)  # fmt: skip
-    if p.returncode:
-        raise SystemExit("micro:bit fit not measured: tools/microbit.py fit failed:\n" + p.stderr)
-    return p.stdout.splitlines()
+    # import-free module; [] without the emulator.
+    return microbit("fit") or []
 
 
 def main():
