@@ -135,22 +135,11 @@ def answers(path):
 def vernier_lab_error_table():
     # {phase error: (N, status)} of examples/microbit/vernier_lab.py's second table, the program
     # run on CPython with the stripped core beside it, as on the board.
-    import tempfile
-
     sys.path.insert(0, os.path.join(ROOT, "tools"))
     import microbit
 
-    program = os.path.join(ROOT, "examples", "microbit", "vernier_lab.py")
-    with open(program) as f:
-        text = f.read()
-    with tempfile.TemporaryDirectory() as tmp:
-        for name, core in microbit.core_for(text).items():
-            with open(os.path.join(tmp, name), "w") as f:
-                f.write(core)
-        env = dict(os.environ, PYTHONPATH=tmp)
-        p = subprocess.run([sys.executable, program], capture_output=True, text=True, env=env)
-    assert p.returncode == 0, p.stderr
-    rows = p.stdout.split("error (mdeg)")[1].splitlines()[1:]
+    out = microbit.on_cpython(os.path.join(ROOT, "examples", "microbit", "vernier_lab.py"))
+    rows = out.split("error (mdeg)")[1].splitlines()[1:]
     return {int(r.split()[0]): (int(r.split()[1]), r.split()[3]) for r in rows if r.strip()}
 
 

@@ -25,18 +25,6 @@ HEAP_LEFT_MIN = {"vernier_lab.py": 5000}
 HEAP_LEFT = ["import gc", "gc.collect()", "gc.mem_free()"]
 
 
-def on_cpython(program, tmp_path):
-    # The program with the stripped core modules under their flat names, as on the board.
-    with open(program) as f:
-        text = f.read()
-    for name, core in microbit.core_for(text).items():
-        (tmp_path / name).write_text(core)
-    env = dict(os.environ, PYTHONPATH=str(tmp_path))
-    p = subprocess.run([sys.executable, program], capture_output=True, text=True, env=env)
-    assert p.returncode == 0, p.stderr
-    return p.stdout
-
-
 @pytest.mark.parametrize(
     "program, core",
     [
@@ -66,7 +54,7 @@ def test_the_hex_of_a_program_boots_and_prints_what_cpython_prints(program, tmp_
     hex_path = microbit.build_hex(program, out_dir=str(tmp_path / "hex"))
     got = microbit.boot(hex_path)
     assert "Error" not in got, got
-    assert got == on_cpython(program, tmp_path)
+    assert got == microbit.on_cpython(program)
 
 
 @pytest.mark.parametrize("program", [p for p in PROGRAMS if p.endswith("vernier_lab.py")])

@@ -91,6 +91,22 @@ def core_for(program_text):
     return {name: text for name, text in core.items() if name in needs}
 
 
+def on_cpython(program):
+    # What a classroom program prints on CPython, with the stripped core modules it imports
+    # beside it under their flat names, as on the board: the output the board must match.
+    with open(program) as f:
+        text = f.read()
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, core in core_for(text).items():
+            with open(os.path.join(tmp, name), "w") as f:
+                f.write(core)
+        env = dict(os.environ, PYTHONPATH=tmp)
+        p = subprocess.run([sys.executable, program], capture_output=True, text=True, env=env)
+    if p.returncode != 0:
+        raise BoardError("%s on CPython:\n%s" % (program, p.stderr))
+    return p.stdout
+
+
 def build_hex(program, out_dir=HEX_DIR, firmware=FIRMWARE, core=None):
     # program.py -> out_dir/program.hex: the firmware with the program as main.py and the core
     # modules it needs (or the {flat name: text} given as core), by @microbit/microbit-fs (npm ci
