@@ -59,10 +59,10 @@ SKIP = {  # not for callers' numbers: protocol objects, or pure helpers named fo
     "calstore.Files", "calstore.save", "calstore.load", "device.Failed", "device.Rangefinder",
     "device.Shot",
     "gum.Contribution", "gum.Budget", "gum.Plan", "gum.FrequencyPlan", "multifreq.Joint",
-    "interval.Result", "jitter.Result", "vernier.Resolved", "si5351.Si5351", "interval.positive",
+    "pulse.Result", "jitter.Result", "vernier.Resolved", "si5351.Si5351", "pulse.positive",
     "pulse.Stepper",  # the steppers' base: its feed() is probed on each stepper
     "sim.PulsePort", "sim.PhasePort", "device_async", "check",
-    "interval.count",  # the documented hot path of the micro:bit stepper: sim.Target checks for it
+    "pulse.count",  # the documented hot path of the micro:bit stepper: sim.Target checks for it
 }  # fmt: skip
 
 

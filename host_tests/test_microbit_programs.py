@@ -28,9 +28,9 @@ HEAP_LEFT = ["import gc", "gc.collect()", "gc.mem_free()"]
 @pytest.mark.parametrize(
     "program, core",
     [
-        ("import pulse\n", ["interval.py", "pulse.py"]),  # and what pulse.py imports
-        ("from pulse import Bisection\n", ["interval.py", "pulse.py"]),
-        ("import gc\nimport vernier, pulse\n", ["interval.py", "pulse.py", "vernier.py"]),
+        ("import pulse\n", ["pulse.py"]),
+        ("from pulse import Bisection\n", ["pulse.py"]),
+        ("import gc\nimport vernier, pulse\n", ["pulse.py", "vernier.py"]),
         ("import vernier\n", ["vernier.py"]),
         ("print(1)\n", []),
     ],
@@ -80,3 +80,19 @@ def test_make_microbit_hex_builds_one_hex_per_program():
     for h in built:
         with open(os.path.join(ROOT, h)) as f:
             assert f.readline().startswith(":")  # Intel hex
+
+
+# The longest programs `python tools/microbit.py fit` finds beside the core (docs/boards.md),
+# held here so that a change to the core which takes their room fails. Both are short of the
+# aims (a 60-line program that imports pulse, a 30-line one that imports both core modules),
+# and within two lines of the heap's limit (fit's figure with a gc.collect() after the imports).
+@pytest.mark.parametrize("kind, lines", [("bisection_lab.py", 58), ("both", 19)])
+def test_the_longest_programs_fit_found_still_run(kind, lines, tmp_path):
+    if kind == "both":
+        base = microbit.FIT_BOTH
+    else:
+        with open(os.path.join(microbit.PROGRAMS, kind)) as f:
+            base = f.read()
+    text = microbit.padded(base, lines)
+    assert len(text.splitlines()) == lines
+    assert microbit.runs(text, microbit.core_for(text), str(tmp_path))

@@ -35,14 +35,15 @@ def test_every_module_compiles(tmp_path):
 # 2904 B pulse.py no longer ran the board's bisections (a MemoryError): it is 2875 B now.
 # vernier.py grew to 2057 B with the checks of its speed and window (3872 B free with both),
 # and to 2072 B with distance_um the best estimate (distance1_um f's alone, combined_um kept).
-# pulse.py then split in two (interval.py 851 B, the model and the result; pulse.py 2149 B, the
-# stepper base and the bisection): the board compiles each on its own, and the 44-line
-# bisection lab beside the 2875 B whole failed (MemoryError) where beside the two it runs
-# (host_tests/test_microbit_programs.py). pulse.py is compiled first, with more heap free.
-CORE_BUDGETS = {"interval.py": 900, "pulse.py": 2160, "vernier.py": 2080}
-# What each core module may import: gc, and another core module by a relative import that
-# tools/strip.py makes flat for the board.
-CORE_IMPORTS = {"interval.py": [], "pulse.py": ["gc", "interval"], "vernier.py": []}
+# pulse.py was then split in two (interval.py 851 B and 2149 B, pulse.py importing the other
+# after a collection): that ran the 44-line bisection lab where the 2875 B whole did not. Back as
+# one import-free module (2886 B), without its lambda, its comprehension and its _near() helper,
+# it runs a longer program of the lab's kind than the two did, and one that imports both core
+# modules too: on the micro:bit each function costs more heap than its source suggests, and a
+# compile nested in another's import more still (tools/microbit.py fit).
+CORE_BUDGETS = {"pulse.py": 2900, "vernier.py": 2080}
+# The core modules import nothing, not even each other: each can be copied alone onto a board.
+CORE_IMPORTS = {"pulse.py": [], "vernier.py": []}
 
 
 def test_core_modules_fit_the_micro_bit_budget():
@@ -52,20 +53,18 @@ def test_core_modules_fit_the_micro_bit_budget():
         assert size <= budget, "%s: %d bytes stripped > %d" % (name, size, budget)
 
 
-def test_core_modules_import_only_each_other():
+def test_core_modules_import_nothing():
     for name, allowed in CORE_IMPORTS.items():
         with open(os.path.join(ROOT, "lib", "rangefinder", name)) as f:
             tree = ast.parse(f.read())
         imports = [n for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))]
         names = [n.module if isinstance(n, ast.ImportFrom) else n.names[0].name for n in imports]
         assert names == allowed, name
-        assert all(n.level == 1 for n in imports if isinstance(n, ast.ImportFrom)), name
 
 
-def test_stripped_core_imports_are_flat():
-    with open(os.path.join(ROOT, "lib", "rangefinder", "pulse.py")) as f:
-        text = strip.strip(f.read())
-    assert "\nfrom interval import " in text
+def test_stripping_makes_a_relative_import_flat():
+    # The micro:bit has no directories: `from .x import y` there is `from x import y`.
+    assert strip.strip("from .pulse import count\n") == "from pulse import count\n"  # noqa: B005
 
 
 def stripped(tmp_path, name):

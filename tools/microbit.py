@@ -1,6 +1,6 @@
 """An emulated BBC micro:bit v1 (QEMU `-M microbit`, Debian's MicroPython 1.9.2 firmware) with the
-stripped core modules on it: lib/rangefinder/interval.py, pulse.py and vernier.py, as flat files
-of those names (the micro:bit has no directories).
+stripped core modules on it: lib/rangefinder/pulse.py and vernier.py, as flat files of those
+names (the micro:bit has no directories).
 
     python tools/microbit.py repl          start the board, put the core on it, open its REPL
     python tools/microbit.py exec CODE     the same, then run CODE there and print what it prints
@@ -10,7 +10,7 @@ of those names (the micro:bit has no directories).
                                            of examples/microbit/) in build/microbit/: the
                                            firmware, the stripped core and the program as main.py
     python tools/microbit.py fit           the longest classroom programs that still run beside
-                                           the core, as shipped and as one import-free module
+                                           the core, and beside it the most the heap allows
 
 `Microbit` is what host_tests/test_microbit.py uses: it starts QEMU with the serial port on a
 pty, talks to MicroPython's raw REPL through pyserial, uploads files in chunks of about 200 bytes
@@ -43,7 +43,7 @@ from strip import strip  # noqa: E402
 
 FIRMWARE = "/usr/share/firmware-microbit-micropython/firmware.hex"
 QEMU = "qemu-system-arm"
-CORE = ("interval.py", "pulse.py", "vernier.py")  # from lib/rangefinder/, put as flat files
+CORE = ("pulse.py", "vernier.py")  # from lib/rangefinder/, put as flat files
 CHUNK = 200  # characters of file text per raw-REPL exec
 RAW_BANNER = b"raw REPL; CTRL-B to exit\r\n>"
 APT_HINT = "apt-get install qemu-system-arm firmware-microbit-micropython (tools/system_deps.sh)"
@@ -182,8 +182,9 @@ def boot(hex_path, timeout=60, qemu=QEMU, then=None):
 
 # `fit`: how long a classroom program may grow beside the core. A program of the bisection lab's
 # kind (the lab itself, then one more plain line at a time) and a short one that imports both
-# core modules; beside the core as shipped, the same core as one import-free pulse.py (what
-# DESIGN.md's rule asks for), the other layout measured.
+# core modules. Beside each, the limit: the same program with a gc.collect() after its imports,
+# which frees what the compiles left behind before the heap fragments around it (a trick the
+# classroom programs must not need; it shows how much of a shortfall is fragmentation).
 FIT_BOTH = """import pulse
 import vernier
 s = pulse.Bisection(50000000, 10000)
@@ -195,12 +196,11 @@ print(s.result.distance_um, r.distance_um)
 """
 
 
-def one_module_core():
-    # interval.py and pulse.py as one import-free pulse.py.
-    core = stripped_core()
-    keep = [line for line in core["pulse.py"].splitlines(True)
-            if not line.startswith(("import gc", "gc.collect", "from interval"))]  # fmt: skip
-    return {"pulse.py": core["interval.py"] + "".join(keep), "vernier.py": core["vernier.py"]}
+def collected(text):
+    # text with "import gc" and "gc.collect()" after its last import line.
+    lines = text.splitlines(True)
+    last = max(i for i, line in enumerate(lines) if re.match(r"(import|from)\s", line))
+    return "".join(lines[: last + 1] + ["import gc\n", "gc.collect()\n"] + lines[last + 1 :])
 
 
 def runs(text, core, work):
@@ -216,11 +216,18 @@ def runs(text, core, work):
         raise
 
 
+def padded(base, lines):
+    # base grown to `lines` lines by plain ones: print('note', 0), print('note', 1), ...
+    return base + "".join("print('note', %d)\n" % i for i in range(lines - len(base.splitlines())))
+
+
 def longest(base, core, work, most=40):
     # The most lines base + plain lines ("print('note', k)") reaches while it still runs, by
-    # bisection over the number added (fewer lines never need more heap); None if base fails.
+    # bisection over the number added; None if base fails. Near the edge the board's heap is not
+    # monotonic in a program's length (fragmentation), so this is one length that runs with the
+    # next one failing, not a guarantee for every shorter one.
     def program(k):
-        return base + "".join("print('note', %d)\n" % i for i in range(k))
+        return padded(base, len(base.splitlines()) + k)
 
     if not runs(program(0), core, work):
         return None
@@ -238,18 +245,13 @@ def fit():
              ("a program that imports both core modules", FIT_BOTH, 30))  # fmt: skip
     with tempfile.TemporaryDirectory() as work:
         for what, base, goal in kinds:
-            needs = core_for(base)
-            for layout, core in (
-                ("as shipped", stripped_core()),
-                ("as one pulse.py", one_module_core()),
-            ):
-                n = longest(base, {k: v for k, v in core.items() if k in needs}, work)
-                got = (
-                    "%d lines run" % n
-                    if n
-                    else "none runs (%d lines tried)" % len(base.splitlines())
-                )
-                print("%s, core %s: %s; the goal: %d lines" % (what, layout, got, goal))
+            core = core_for(base)
+            figures = []
+            for text in (base, collected(base)):
+                n = longest(text, core, work)
+                figures.append("%d lines run" % n if n else "none runs")
+            print("%s: %s (with a gc.collect() after its imports, the heap's limit: %s); the goal:"
+                  " %d lines" % (what, figures[0], figures[1], goal))  # fmt: skip
 
 
 def checksum(text):
@@ -520,8 +522,8 @@ class Microbit:
             self._garbled(e)
 
     def load(self, name):
-        # import name, unwrapped: run()'s exec() costs a level of the board's tiny C stack, and
-        # pulse.py imports interval.py, which the compiler then needs every level for. Checked by
+        # import name, unwrapped: run()'s exec() costs a level of the board's tiny C stack, which
+        # the compiler needs every level of for the core modules. Checked by
         # the module's name printed back; a garbled import (ImportError, SyntaxError, NameError)
         # is retried, a MemoryError or RuntimeError is the board's answer.
         code = "import %s\nprint(%s.__name__)" % (name, name)

@@ -1,8 +1,8 @@
 """Strip comments and docstrings from a module and indent by one space per level (micro:bit).
 
 The micro:bit (MicroPython 1.9.2, ~9 KB heap) compiles source on the board, so what it imports
-must be small, and has no directories: a package's relative import (`from .interval import`)
-becomes a flat one (`from interval import`). `ast` drops comments and the docstrings are removed
+must be small, and has no directories: a package's relative import (`from .pulse import`)
+becomes a flat one (`from pulse import`). `ast` drops comments and the docstrings are removed
 from the tree; `ast.unparse`
 puts each statement on one line, so re-indenting is safe, and a space is kept between two tokens
 only where two names or numbers would otherwise run together.

@@ -4,7 +4,7 @@
 # the count alone says the distance only to within one tick (3 m at 50 MHz). Measuring again at
 # well-chosen clock frequencies halves that interval each time (Khan & Buttazzo, 2017).
 #
-# Needs pulse.py and interval.py on the micro:bit (make microbit-hex puts them in its .hex).
+# Needs pulse.py on the micro:bit (make microbit-hex puts it in its .hex).
 # Run it and read the table on the serial console.
 import pulse
 

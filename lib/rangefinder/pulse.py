@@ -1,20 +1,63 @@
-# Pulsed time of flight with a counter, refined by frequency: the number of steps the bisection
-# needs (eq. 32), the base every pulsed stepper shares and the bisection stepper (eqs. 27-33,
-# with the errata of docs/errata.md).
-# Khan & Buttazzo (2017), Int. J. Embedded Systems 9(2), 157-167. The counter model, the exact
-# interval and the result are interval.py's (units and notation there).
+# Pulsed time of flight with a counter, refined by frequency (Khan & Buttazzo (2017), Int. J.
+# Embedded Systems 9(2), 157-167): the counter model (eqs. 1-3), the number of steps the bisection
+# needs (eq. 32), the exact interval every pulsed stepper shares, its result, and the bisection
+# stepper (eqs. 27-33, with the errata of docs/errata.md).
 #
-# This module imports only interval.py, so the two can be copied alone onto a board with a flat
-# file system (the micro:bit); keep it small (host_tests/test_mpy_cross.py).
+# Integer math. Units: distance in micrometres (_um), frequency in hertz (_hz), wave speed in
+# millimetres per second (_mm_s). A time T in seconds is kept as exact fractions: a shot at f
+# with count N says N/f <= T < (N+1)/f (eq. 3), and `iv = (a, b, c, d)` holds the intersection
+# of all shots, a/b <= T < c/d. The distance of a time T is T * speed_mm_s * 500 um (eq. 2).
+#
+# This module imports nothing, so it can be copied alone onto a board with a flat file system
+# (the micro:bit), which compiles it on import, in RAM. Keep it small, and its functions few: on
+# the micro:bit each nested function (a lambda, a comprehension) costs more heap than its bytes
+# suggest (host_tests/test_mpy_cross.py, tools/microbit.py fit).
 
-import gc
+SPEED_MM_S = 299711535885  # light in standard air: c / 1.00027
 
-# On the micro:bit, a collection here, before interval.py is compiled, frees what the compiles so
-# far left behind: the 44-line bisection lab failed in that compile (a MemoryError) without it
-# and runs with it (host_tests/test_microbit_programs.py). Elsewhere it only costs a moment.
-gc.collect()
+OK = "ok"
+INCONSISTENT = "inconsistent"  # the shots' intervals do not intersect: noise, motion, wiring
+COARSE = "coarse"  # stopped wider than sigma: the frequencies cannot split the interval further
 
-from .interval import COARSE, INCONSISTENT, OK, SPEED_MM_S, Result, count, positive  # noqa: E402, F401
+
+def count(distance_um, freq_hz, speed_mm_s=SPEED_MM_S):
+    # N = floor(T * f) with T = 2d/c (eq. 1). Unchecked: the model in the stepper's hot loop on
+    # the micro:bit; sim.Target checks what it is given.
+    return 2 * distance_um * freq_hz // (1000 * speed_mm_s)
+
+
+def positive(name, value):
+    # Whole numbers > 0 only: the measuring path stays in integers.
+    if not isinstance(value, int) or value <= 0:
+        raise ValueError("%s must be an int > 0, got %r" % (name, value))
+
+
+class Result:
+    # lo_um <= true distance <= hi_um (rounded outwards); distance_um is the middle (rounded).
+    def __init__(self, s):
+        if not s.shots:
+            raise ValueError("no shots yet")
+        k = 500 * s.speed_mm_s
+        a, b, c, d = s.iv
+        self.method = s.method
+        self.status = s.status
+        self.shots = s.shots[:]  # (freq_hz, count), the first included: a copy
+        self.steps = len(s.shots) - 1  # after the first, as the paper counts them
+        self.lo_um = a * k // b
+        self.hi_um = -(-c * k // d)
+        self.width_um = self.hi_um - self.lo_um
+        self.distance_um = (k * (a * d + c * b) + b * d) // (2 * b * d)
+        self.u_um = self.width_um * 289 // 1000  # GUM: rectangular, width / sqrt(12)
+
+    def __repr__(self):
+        return "<%s %s: %d um in [%d, %d], %d shots>" % (
+            self.method,
+            self.status,
+            self.distance_um,
+            self.lo_um,
+            self.hi_um,
+            len(self.shots),
+        )
 
 
 def steps_needed(f0_hz, sigma_um, speed_mm_s=SPEED_MM_S):
@@ -32,6 +75,9 @@ def steps_needed(f0_hz, sigma_um, speed_mm_s=SPEED_MM_S):
 class Stepper:
     # Shots in, the exact interval out: feed() intersects each shot's interval with the others
     # and asks _next() (the subclass: a method's choice of the next frequency) what comes next.
+    done = False  # until _end()
+    result = None
+
     def _start(self, f0_hz, sigma_um, speed_mm_s):
         # The caller has checked f0_hz and speed_mm_s.
         self.freq_hz = f0_hz
@@ -39,8 +85,6 @@ class Stepper:
         self.speed_mm_s = speed_mm_s
         self.shots = []
         self.status = OK
-        self.done = False
-        self.result = None
         self.iv = (0, 1, 1, 0)  # [0, infinity)
 
     def _end(self, status):
@@ -76,15 +120,12 @@ class Bisection(Stepper):
         self._start(f0_hz, sigma_um, speed_mm_s)
         self.grid = grid
         if grid is not None:
-            self.freq_hz = min(grid.near(f0_hz) or [0], key=lambda f: abs(f - f0_hz))
-            positive("grid near f0_hz", self.freq_hz)
-
-    def _near(self, f):
-        g = self.grid
-        if g is None:
-            return [g for g in (f - 1, f, f + 1) if g > 0]  # every integer Hz
-        # A grid with split() searches its whole set for the interval (grids.py).
-        return g.split(self.iv, f) if hasattr(g, "split") else g.near(f)
+            near = None  # the grid's frequency nearest f0 (the first of two as near)
+            for f in grid.near(f0_hz):
+                if near is None or abs(f - f0_hz) < abs(near - f0_hz):
+                    near = f
+            positive("grid near f0_hz", near)
+            self.freq_hz = near
 
     def _next(self):
         a, b, c, d = self.iv
@@ -97,7 +138,18 @@ class Bisection(Stepper):
         m = ad + cb
         best = None
         if len(self.shots) <= self._limit:
-            for f in self._near((2 * (self.shots[0][1] + 1) * bd + m // 2) // m):
+            # Every whole Hz near f (f - 1 = 0 cannot split the interval: passed over below), or
+            # the grid's near f; a grid with split() searches its whole set for the interval
+            # (grids.py). One expression, not a helper: on the micro:bit each function costs heap.
+            f = (2 * (self.shots[0][1] + 1) * bd + m // 2) // m
+            g = self.grid
+            for f in (  # noqa: B020 - f was the aim; the same name costs the board no qstr
+                (f - 1, f, f + 1)
+                if g is None
+                else g.split(self.iv, f)
+                if hasattr(g, "split")
+                else g.near(f)
+            ):
                 # Of the nearby frequencies, take the one whose edges j/f (any j) leave the
                 # smallest widest part; widths are scaled by b*d*f, compared across f.
                 j = a * f // b + 1

@@ -2,8 +2,7 @@
 # shot (eqs. 4-7). They share the bisection's small base (pulse.Stepper): every shot narrows the
 # interval [N/f, (N+1)/f), and the result is its exact intersection.
 
-from .interval import COARSE, OK, SPEED_MM_S, positive
-from .pulse import Stepper
+from .pulse import COARSE, OK, SPEED_MM_S, Stepper, positive
 
 
 class _Sweep(Stepper):
