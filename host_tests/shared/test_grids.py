@@ -148,3 +148,22 @@ def test_a_grid_with_near_alone_still_works_and_keeps_true_bounds():
     whole = drive(pulse.Bisection(50_000_000, 10_000, grid=grids.Table(freqs)),
                   sim.Target(12_000_000))  # fmt: skip
     assert whole.width_um <= r.width_um
+
+
+class Offers:
+    # A grid whose near() offers the same frequencies, in the same order, whatever it is asked.
+    def __init__(self, freqs_hz):
+        self.freqs_hz = freqs_hz
+
+    def near(self, freq_hz):
+        return list(self.freqs_hz)
+
+
+def test_the_bisection_starts_at_the_grid_frequency_nearest_f0_the_first_of_two():
+    assert pulse.Bisection(50, 10_000, grid=Offers([30, 49, 51, 60])).freq_hz == 49
+    assert pulse.Bisection(50, 10_000, grid=Offers([60, 51, 49, 40])).freq_hz == 51
+
+
+def test_a_grid_with_nothing_near_f0_is_an_error_naming_it():
+    raises(ValueError, "grid near f0_hz", pulse.Bisection, 50, 10_000, grid=Offers([]))
+    raises(ValueError, "grid near f0_hz", pulse.Bisection, 50, 10_000, grid=Offers([0, 200]))
