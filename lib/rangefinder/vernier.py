@@ -63,13 +63,14 @@ def resolve(p1_mdeg, p2_mdeg, f_hz, df_hz, speed_mm_s=SPEED_MM_S, window=0, u_ph
     _check("df_hz", df_hz, 1, f_hz)
     _check("speed_mm_s", speed_mm_s, 1)
     _check("u_phase_mdeg", u_phase_mdeg, 0)
-    _check("window", window, 0)
+    # The rule's dN (delta_n checks the phases and the window, before they are used here).
+    rule = delta_n(p1_mdeg, p2_mdeg, window)
     f2 = f_hz + df_hz
     b = df_hz * TURN
-    u = max(u_phase_mdeg, 1)
     # N = (f/df)(phi' - dN) - (f2/df) phi, so u_N^2 = (f^2 + f2^2) u_phi^2 / df^2 (the correlated
-    # form); in units of 1/b, (k u_N)^2 = k^2 (f^2 + f2^2) u^2.
-    un2 = (f_hz**2 + f2**2) * u * u
+    # form); in units of 1/b, (k u_N)^2 = k^2 (f^2 + f2^2) u^2, with u at least the 1 mdeg
+    # rounding.
+    un2 = (f_hz**2 + f2**2) * max(u_phase_mdeg, 1) ** 2
     # The window in units of x = (N + phi) * df * TURN; near it: within 3 Lambda u_phi of the
     # stated noise, as for the fit (rounded phases are never too high: exact ones need no margin).
     w0 = window * f_hz * TURN
@@ -78,7 +79,6 @@ def resolve(p1_mdeg, p2_mdeg, f_hz, df_hz, speed_mm_s=SPEED_MM_S, window=0, u_ph
     # The rule's dN, and one either side: near a window's end dPhi is within the noise of 0, and
     # noise may carry a phase across its 0/360 wrap. A candidate fits if its N estimate is within
     # 3 u_N of an integer and its target is near the window.
-    rule = delta_n(p1_mdeg, p2_mdeg, window)  # checks the phases and the window
     fits = []
     for i, dn in enumerate((rule, rule + 1, rule - 1)):
         # N = (f/df)(dPhi - dN) - phi (eq. 9, corrected), as the fraction a/b.
@@ -101,7 +101,7 @@ def resolve(p1_mdeg, p2_mdeg, f_hz, df_hz, speed_mm_s=SPEED_MM_S, window=0, u_ph
             # Two targets fit, or one only just outside the window's end, or a second integer
             # lies within U_N = 2 u_N (possible only where U_N > 1/2).
             r.status = AMBIGUOUS
-    _, _, n, dn, e = best
+    n, dn, e = best[2:]
     r.n = n
     r.n2 = n - dn  # dN = N - N'
     r.margin = (b - 2 * e) * 500 // b  # thousandths of one integer to the rounding boundary
@@ -109,7 +109,10 @@ def resolve(p1_mdeg, p2_mdeg, f_hz, df_hz, speed_mm_s=SPEED_MM_S, window=0, u_ph
     r.distance1_um = k * (n * TURN + p1_mdeg) // (f_hz * TURN)  # eq. (3) at f
     r.distance2_um = k * (r.n2 * TURN + p2_mdeg) // (f2 * TURN)  # eq. (3) at f2
     # Least squares over both phases: D = (c/2n)(f(N + phi) + f2(N' + phi')) / (f^2 + f2^2).
-    num = f_hz * (n * TURN + p1_mdeg) + f2 * (r.n2 * TURN + p2_mdeg)
-    r.distance_um = r.combined_um = k * num // ((f_hz**2 + f2**2) * TURN)  # the best estimate
+    r.distance_um = r.combined_um = (  # the best estimate
+        k
+        * (f_hz * (n * TURN + p1_mdeg) + f2 * (r.n2 * TURN + p2_mdeg))
+        // ((f_hz**2 + f2**2) * TURN)
+    )
     r.coarse_um = k * (p2_mdeg - p1_mdeg - dn * TURN) // b  # eq. (8)
     return r
