@@ -47,7 +47,7 @@ class NearOnly:
 
 def set_step(grid):
     # A stepper on the set after its first two shots; each call is one more step from there.
-    b = pulse.Bisection(50_000_000, 10_000, grid=grid)
+    b = grids.Bisection(50_000_000, 10_000, grid=grid)
     for _ in range(2):
         b.feed(pulse.count(D_SET_UM, b.freq_hz))
     iv, shots = b.iv, list(b.shots)

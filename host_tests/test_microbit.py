@@ -38,7 +38,8 @@ def R(d,f,df,w,u):
 """
 
 # A grid with split() as grids.Table has it, small enough for the board: of a few frequencies,
-# the one with the clock edge nearest the interval's middle (every frequency looked at).
+# the one with the clock edge nearest the interval's middle (every frequency looked at). The
+# stepper asks it as grids.Bisection makes it ask (grids.py is not on the board).
 SPLIT_GRID = """
 class G:
  def __init__(s,fs):
@@ -58,7 +59,8 @@ class G:
       best=(g,e)
   return [] if best is None else [best[0]]
 def S(d,s):
- b=pulse.Bisection(50000000,s,grid=G([30000000,33000000,40000000,47000000,50000000,64000000]))
+ b=pulse.Bisection(50000000,s)
+ b._near=G([30000000,33000000,40000000,47000000,50000000,64000000]).split
  while not b.done:
   b.feed(pulse.count(d,b.freq_hz))
  r=b.result
@@ -159,7 +161,8 @@ def test_bisections_on_the_board_match_cpython(board):
 
 
 def test_bisections_on_a_grid_that_splits_match_cpython(board):
-    # pulse.py asks a grid with split() for its choice: the same on the board's 1.9.2.
+    # pulse.py asks a grid's split() for its choice (as grids.Bisection sets it up): the same on
+    # the board's 1.9.2.
     board.soft_reset()
     board.load("pulse")
     board.run(SPLIT_GRID)

@@ -82,12 +82,11 @@ def test_make_microbit_hex_builds_one_hex_per_program():
             assert f.readline().startswith(":")  # Intel hex
 
 
-# The longest programs `python tools/microbit.py fit` finds beside the core (docs/boards.md),
-# held here so that a change to the core which takes their room fails. Both are short of the
-# aims (a 60-line program that imports pulse, a 30-line one that imports both core modules),
-# and within two lines of the heap's limit (fit's figure with a gc.collect() after the imports).
-@pytest.mark.parametrize("kind, lines", [("bisection_lab.py", 58), ("both", 19)])
-def test_the_longest_programs_fit_found_still_run(kind, lines, tmp_path):
+# The budgets, on the emulated board: a 60-line program that imports pulse (the bisection lab
+# grown by plain lines) runs, and so does the longest one importing both core modules that
+# `python tools/microbit.py fit` finds, 20 lines, short of the aim of 30 (docs/boards.md).
+@pytest.mark.parametrize("kind, lines", [("bisection_lab.py", 60), ("both", 20)])
+def test_the_budget_programs_run(kind, lines, tmp_path):
     if kind == "both":
         base = microbit.FIT_BOTH
     else:

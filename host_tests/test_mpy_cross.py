@@ -40,8 +40,9 @@ def test_every_module_compiles(tmp_path):
 # one import-free module (2886 B), without its lambda, its comprehension and its _near() helper,
 # it runs a longer program of the lab's kind than the two did, and one that imports both core
 # modules too: on the micro:bit each function costs more heap than its source suggests, and a
-# compile nested in another's import more still (tools/microbit.py fit).
-CORE_BUDGETS = {"pulse.py": 2900, "vernier.py": 2080}
+# compile nested in another's import more still (tools/microbit.py fit). With the bisection on a
+# grid moved to grids.py (2634 B) the 60-line program of the lab's kind runs.
+CORE_BUDGETS = {"pulse.py": 2700, "vernier.py": 2080}
 # The core modules import nothing, not even each other: each can be copied alone onto a board.
 CORE_IMPORTS = {"pulse.py": [], "vernier.py": []}
 

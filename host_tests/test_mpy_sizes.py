@@ -22,8 +22,9 @@ BUDGETS = {
     # time).
     "rangefinder/device.py": 7168,
     "rangefinder/device_async.py": 512,  # 385
-    "rangefinder/grids.py": 3072,  # 989; 2273 with the whole-set search and Divided; 2810 with
-    # the checks and nearest(), the boards' one nearest-clock (raised each time)
+    "rangefinder/grids.py": 3584,  # 989; 2273 with the whole-set search and Divided; 2810 with
+    # the checks and nearest(), the boards' one nearest-clock; 3088 with Bisection, the bisection
+    # on a grid, out of pulse.py for the micro:bit (raised each time)
     "rangefinder/gum.py": 5632,  # 3063; 4812 with the frequency planner (raised then)
     "rangefinder/jitter.py": 5376,  # 4447 with the dither and the jitter sweep
     "rangefinder/multifreq.py": 2560,  # 1683; 2084 as the joint ML search (raised then)

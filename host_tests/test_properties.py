@@ -143,7 +143,7 @@ finite_sets = st.lists(st.integers(10**6, 2 * 10**8), min_size=1, max_size=60)
 
 
 def bisect_on(grid, d_um, f0_hz, sigma_um):
-    b = pulse.Bisection(f0_hz, sigma_um, grid=grid)
+    b = grids.Bisection(f0_hz, sigma_um, grid=grid)
     target = sim.Target(d_um)
     while not b.done:
         b.feed(target.count(b.freq_hz))
@@ -177,7 +177,7 @@ def test_every_split_is_the_edge_nearest_the_middle_of_the_whole_set(freqs, d_um
     # At every step, the frequency asked for has the edge nearest the interval's middle of all the
     # set's frequencies and counts: the same as looking at every frequency.
     grid = grids.Table(freqs)
-    b = pulse.Bisection(f0_hz, 1, grid=grid)
+    b = grids.Bisection(f0_hz, 1, grid=grid)
     target = sim.Target(d_um)
     b.feed(target.count(b.freq_hz))
     while not b.done:

@@ -82,7 +82,7 @@ def best_width_um(d_um, freqs):
 
 def run_on(grid, d_um):
     # One bisection; returns (result, counts looked at per step).
-    b = pulse.Bisection(F0, SIGMA, grid=grid)
+    b = grids.Bisection(F0, SIGMA, grid=grid)
     t = sim.Target(d_um)
     looked = []
     while not b.done:
@@ -148,7 +148,7 @@ def shots_table():
         d = int(10 ** (5 + i * 4 / 12))  # 0.1 m .. 1 km
         row = {"distance_um": d}
         for name, g in grid_set.items():
-            b = pulse.Bisection(F0, SIGMA, grid=g)
+            b = grids.Bisection(F0, SIGMA, grid=g)
             t = sim.Target(d)
             while not b.done:
                 b.feed(t.count(b.freq_hz))

@@ -10,7 +10,7 @@ names (the micro:bit has no directories).
                                            of examples/microbit/) in build/microbit/: the
                                            firmware, the stripped core and the program as main.py
     python tools/microbit.py fit           the longest classroom programs that still run beside
-                                           the core, and beside it the most the heap allows
+                                           the core, and with a collection after the imports
 
 `Microbit` is what host_tests/test_microbit.py uses: it starts QEMU with the serial port on a
 pty, talks to MicroPython's raw REPL through pyserial, uploads files in chunks of about 200 bytes
@@ -182,9 +182,9 @@ def boot(hex_path, timeout=60, qemu=QEMU, then=None):
 
 # `fit`: how long a classroom program may grow beside the core. A program of the bisection lab's
 # kind (the lab itself, then one more plain line at a time) and a short one that imports both
-# core modules. Beside each, the limit: the same program with a gc.collect() after its imports,
-# which frees what the compiles left behind before the heap fragments around it (a trick the
-# classroom programs must not need; it shows how much of a shortfall is fragmentation).
+# core modules. Beside each, the same program with a gc.collect() after its imports, which frees
+# what the compiles left behind before the heap fragments around it (a trick the classroom
+# programs must not need; it shows how much of a figure is the heap's fragmentation).
 FIT_BOTH = """import pulse
 import vernier
 s = pulse.Bisection(50000000, 10000)
@@ -250,8 +250,8 @@ def fit():
             for text in (base, collected(base)):
                 n = longest(text, core, work)
                 figures.append("%d lines run" % n if n else "none runs")
-            print("%s: %s (with a gc.collect() after its imports, the heap's limit: %s); the goal:"
-                  " %d lines" % (what, figures[0], figures[1], goal))  # fmt: skip
+            print("%s: %s (with a gc.collect() after its imports: %s); the goal: %d lines"
+                  % (what, figures[0], figures[1], goal))  # fmt: skip
 
 
 def checksum(text):

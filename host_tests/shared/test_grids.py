@@ -49,7 +49,7 @@ def test_pll_with_a_divider_counts_at_a_fraction_of_the_clock():
 
 def test_bisection_on_the_pll_grid_asks_only_for_its_frequencies():
     g = grids.rp2040_pll()
-    r = drive(pulse.Bisection(50_000_000, 10_000, grid=g), sim.Target(12_345_678))
+    r = drive(grids.Bisection(50_000_000, 10_000, grid=g), sim.Target(12_345_678))
     for f, _ in r.shots:
         assert f in g.freqs_hz
     assert r.lo_um <= 12_345_678 <= r.hi_um
@@ -57,7 +57,7 @@ def test_bisection_on_the_pll_grid_asks_only_for_its_frequencies():
 
 def test_bisection_on_a_too_coarse_grid_reports_how_close_it_got():
     g = grids.Table([50_000_000, 60_000_000])
-    r = drive(pulse.Bisection(50_000_000, 10_000, grid=g), sim.Target(12_345_678))
+    r = drive(grids.Bisection(50_000_000, 10_000, grid=g), sim.Target(12_345_678))
     assert r.status == pulse.COARSE
     assert r.width_um > 10_000  # sigma
     assert r.lo_um <= 12_345_678 <= r.hi_um
@@ -72,7 +72,7 @@ def test_grids_refuse_what_no_clock_makes():
 
 def interval(d_um, shots):
     # The exact interval of some shots at a target, as the stepper keeps it.
-    b = pulse.Bisection(shots[0], 1, grid=grids.Table(shots))
+    b = grids.Bisection(shots[0], 1, grid=grids.Table(shots))
     t = sim.Target(d_um)
     for f in shots:
         b.freq_hz = f
@@ -97,7 +97,7 @@ def test_split_offers_nothing_where_no_edge_of_the_set_is_inside():
 
 def test_a_near_target_counts_zero_everywhere_and_stops_coarse_at_c_over_2_f_max():
     g = grids.Table([40_000_000, 50_000_000, 100_000_000])
-    r = drive(pulse.Bisection(50_000_000, 10_000, grid=g), sim.Target(1_000_000))
+    r = drive(grids.Bisection(50_000_000, 10_000, grid=g), sim.Target(1_000_000))
     assert r.status == pulse.COARSE
     assert [n for _, n in r.shots] == [0, 0]
     assert r.hi_um == -(-500 * pulse.SPEED_MM_S // 100_000_000)  # c / (2 f_max): 1.5 m
@@ -142,10 +142,10 @@ class NearOnly:
 
 def test_a_grid_with_near_alone_still_works_and_keeps_true_bounds():
     freqs = [30_000_000, 41_000_000, 50_000_000, 100_000_000]
-    r = drive(pulse.Bisection(50_000_000, 10_000, grid=NearOnly(freqs)), sim.Target(12_000_000))
+    r = drive(grids.Bisection(50_000_000, 10_000, grid=NearOnly(freqs)), sim.Target(12_000_000))
     assert r.lo_um <= 12_000_000 <= r.hi_um
     assert all(f in freqs for f, _ in r.shots)
-    whole = drive(pulse.Bisection(50_000_000, 10_000, grid=grids.Table(freqs)),
+    whole = drive(grids.Bisection(50_000_000, 10_000, grid=grids.Table(freqs)),
                   sim.Target(12_000_000))  # fmt: skip
     assert whole.width_um <= r.width_um
 
@@ -160,10 +160,10 @@ class Offers:
 
 
 def test_the_bisection_starts_at_the_grid_frequency_nearest_f0_the_first_of_two():
-    assert pulse.Bisection(50, 10_000, grid=Offers([30, 49, 51, 60])).freq_hz == 49
-    assert pulse.Bisection(50, 10_000, grid=Offers([60, 51, 49, 40])).freq_hz == 51
+    assert grids.Bisection(50, 10_000, grid=Offers([30, 49, 51, 60])).freq_hz == 49
+    assert grids.Bisection(50, 10_000, grid=Offers([60, 51, 49, 40])).freq_hz == 51
 
 
 def test_a_grid_with_nothing_near_f0_is_an_error_naming_it():
-    raises(ValueError, "grid near f0_hz", pulse.Bisection, 50, 10_000, grid=Offers([]))
-    raises(ValueError, "grid near f0_hz", pulse.Bisection, 50, 10_000, grid=Offers([0, 200]))
+    raises(ValueError, "grid near f0_hz", grids.Bisection, 50, 10_000, grid=Offers([]))
+    raises(ValueError, "grid near f0_hz", grids.Bisection, 50, 10_000, grid=Offers([0, 200]))

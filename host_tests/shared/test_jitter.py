@@ -21,7 +21,7 @@ def ps_as_um(ps):
 def test_no_jitter_is_the_plain_bisection_shot_for_shot():
     for d in (1, 1_234_567, 12_345_678, 46_415_888):
         for grid in (None, grids.rp2040_pll(divider=2)):
-            plain = drive(pulse.Bisection(F0, SIGMA, grid=grid), sim.Target(d))
+            plain = drive(grids.Bisection(F0, SIGMA, grid=grid), sim.Target(d))
             r = drive(jitter.Bisection(F0, SIGMA, grid=grid), sim.Target(d))
             assert (r.shots, r.status, r.lo_um, r.hi_um, r.distance_um, r.u_um) == (
                 plain.shots, plain.status, plain.lo_um, plain.hi_um, plain.distance_um,

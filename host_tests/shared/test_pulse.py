@@ -111,15 +111,6 @@ def test_bad_f0_sigma_speed_are_errors():
     raises(ValueError, "actual_hz", pulse.Bisection(50_000_000, 10_000).feed, 3, 0)
 
 
-class _EmptyGrid:
-    def near(self, freq_hz):
-        return []
-
-
-def test_grid_with_nothing_near_is_an_error():
-    raises(ValueError, "grid", pulse.Bisection, 50_000_000, 10_000, pulse.SPEED_MM_S, _EmptyGrid())
-
-
 def test_result_repr_shows_method_status_bounds_and_shots():
     r = drive(pulse.Bisection(50_000_000, 10_000), sim.Target(12_345_678))
     text = repr(r)

@@ -7,10 +7,12 @@
 # end and Table search their whole set there: of every frequency f and count j, the clock edge
 # j/f nearest the middle of the interval. A grid with near() alone is asked only around the aim,
 # the (N0+1)-th edge at the middle (eqs. 28-29); on a sparse set that edge is often far from any
-# frequency, and the run ends coarse wider than the set allows.
+# frequency, and the run ends coarse wider than the set allows. Bisection is the bisection
+# stepper on a grid.
 
+from . import pulse
 from .check import whole
-from .pulse import positive
+from .pulse import SPEED_MM_S, positive
 
 
 def _interval(iv):
@@ -62,6 +64,22 @@ def top_hz(grid):
     if hasattr(grid, "freqs_hz"):
         return grid.freqs_hz[-1]
     return getattr(grid, "top_hz", getattr(grid, "max_hz", None))
+
+
+class Bisection(pulse.Bisection):
+    # pulse.Bisection on a board's finite set of frequencies (grid None: on every whole Hz). It
+    # starts at the grid's frequency nearest f0_hz (the first of two as near) and chooses each
+    # next one from what the grid offers near the aim: split(iv, freq_hz) where the grid has it,
+    # else near(freq_hz).
+    def __init__(self, f0_hz, sigma_um, speed_mm_s=SPEED_MM_S, grid=None):
+        pulse.Bisection.__init__(self, f0_hz, sigma_um, speed_mm_s)
+        self.grid = grid
+        if grid is not None:
+            near = grid.near(f0_hz)
+            start = min(near, key=lambda f: abs(f - f0_hz)) if near else None
+            positive("grid near f0_hz", start)
+            self.freq_hz = start
+            self._near = grid.split if hasattr(grid, "split") else lambda iv, f: grid.near(f)
 
 
 class Continuous:

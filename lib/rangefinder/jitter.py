@@ -17,7 +17,7 @@
 #
 # Integer math: times in femtoseconds (_fs); F and its density from a table in steps of J/8.
 
-from . import pulse
+from . import grids, pulse
 from .check import one_of, whole
 from .intmath import isqrt
 from .pulse import COARSE, INCONSISTENT, OK, SPEED_MM_S, positive
@@ -111,10 +111,10 @@ class Result(pulse.Result):
             self.u_um = -(-u_fs * k // 2_000_000_000_000)
 
 
-class Bisection(pulse.Bisection):
+class Bisection(grids.Bisection):
     # The bisection with the jitter stated: jitter_ps = J, jitter "uniform" or "gauss", shots = the
     # most shots to take in all (None: no limit but the bisection's own, and no dither). With
-    # jitter_ps = 0 it is pulse.Bisection, shot for shot.
+    # jitter_ps = 0 it is grids.Bisection, shot for shot.
 
     def __init__(self, f0_hz, sigma_um, speed_mm_s=SPEED_MM_S, grid=None, jitter_ps=0,
                  jitter=UNIFORM, shots=None):  # fmt: skip
@@ -130,11 +130,11 @@ class Bisection(pulse.Bisection):
         self.estimate_fs = None  # the dither's estimate of T
         self.edges_fs = []  # the edge of every dithered shot
         self._edge = None  # (j, f) of the dithered shot under way
-        pulse.Bisection.__init__(self, f0_hz, sigma_um, speed_mm_s, grid)
+        grids.Bisection.__init__(self, f0_hz, sigma_um, speed_mm_s, grid)
 
     def feed(self, count, actual_hz=None):
         if not self.widen_fs:
-            return pulse.Bisection.feed(self, count, actual_hz)
+            return grids.Bisection.feed(self, count, actual_hz)
         if self.done:
             raise ValueError("feed: stepper is done")
         if not isinstance(count, int) or count < 0:
@@ -180,7 +180,7 @@ class Bisection(pulse.Bisection):
         lo, hi = self._bounds_fs()
         if self.widen_fs and hi - lo <= 2 * (self.widen_fs + self.j_fs):
             return self._end(OK)  # near the jitter's size the splits tell little: dither now
-        pulse.Bisection._next(self)
+        grids.Bisection._next(self)
 
     def _end(self, status):
         # The bisection is over; with jitter and shots left, the dither begins.
@@ -189,7 +189,7 @@ class Bisection(pulse.Bisection):
             return self._dither()
         if status != INCONSISTENT and (self.widen_fs or self.max_shots is not None):
             status = OK if self._fine() else COARSE
-        pulse.Bisection._end(self, status)
+        grids.Bisection._end(self, status)
         self.result = Result(self)
 
     def _fine(self):

@@ -113,19 +113,15 @@ class Stepper:
 
 
 class Bisection(Stepper):
+    # On every whole Hz. grids.Bisection is the same on a board's finite set of frequencies: it
+    # sets _near, (iv, freq_hz) -> the frequencies to choose from near freq_hz. That code lives
+    # there, not here: on the micro:bit, which needs only this, it cost the 60-line lab its room.
     method = "bisection"
+    _near = None
 
-    def __init__(self, f0_hz, sigma_um, speed_mm_s=SPEED_MM_S, grid=None):
+    def __init__(self, f0_hz, sigma_um, speed_mm_s=SPEED_MM_S):
         self._limit = steps_needed(f0_hz, sigma_um, speed_mm_s) + 16
         self._start(f0_hz, sigma_um, speed_mm_s)
-        self.grid = grid
-        if grid is not None:
-            near = None  # the grid's frequency nearest f0 (the first of two as near)
-            for f in grid.near(f0_hz):
-                if near is None or abs(f - f0_hz) < abs(near - f0_hz):
-                    near = f
-            positive("grid near f0_hz", near)
-            self.freq_hz = near
 
     def _next(self):
         a, b, c, d = self.iv
@@ -139,17 +135,11 @@ class Bisection(Stepper):
         best = None
         if len(self.shots) <= self._limit:
             # Every whole Hz near f (f - 1 = 0 cannot split the interval: passed over below), or
-            # the grid's near f; a grid with split() searches its whole set for the interval
-            # (grids.py). One expression, not a helper: on the micro:bit each function costs heap.
+            # what _near offers. One expression, not a helper: on the micro:bit each function
+            # costs heap.
             f = (2 * (self.shots[0][1] + 1) * bd + m // 2) // m
-            g = self.grid
-            for f in (  # noqa: B020 - f was the aim; the same name costs the board no qstr
-                (f - 1, f, f + 1)
-                if g is None
-                else g.split(self.iv, f)
-                if hasattr(g, "split")
-                else g.near(f)
-            ):
+            g = self._near
+            for f in (f - 1, f, f + 1) if g is None else g(self.iv, f):  # noqa: B020 - f was the aim
                 # Of the nearby frequencies, take the one whose edges j/f (any j) leave the
                 # smallest widest part; widths are scaled by b*d*f, compared across f.
                 j = a * f // b + 1

@@ -1,7 +1,8 @@
 # One call for a whole pulsed measurement: make the stepper, take its shots, return its result.
 
 from .check import whole
-from .pulse import SPEED_MM_S, Bisection
+from .grids import Bisection
+from .pulse import SPEED_MM_S
 from .sweep import FDec, FInc, Single
 
 METHODS = ("bisection", "finc", "fdec", "single")
