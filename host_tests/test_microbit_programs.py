@@ -84,7 +84,8 @@ def test_make_microbit_hex_builds_one_hex_per_program():
 
 # The budgets, on the emulated board: a 60-line program that imports pulse (the bisection lab
 # grown by plain lines) runs, and so does the longest one importing both core modules that
-# `python tools/microbit.py fit` finds, 20 lines, short of the aim of 30 (docs/boards.md).
+# `python tools/microbit.py fit` finds, 20 lines, short of the aim of 30 (docs/boards.md). The
+# heap each leaves is printed, where the prompt can still parse the lines that ask for it.
 @pytest.mark.parametrize("kind, lines", [("bisection_lab.py", 60), ("both", 20)])
 def test_the_budget_programs_run(kind, lines, tmp_path):
     if kind == "both":
@@ -94,4 +95,11 @@ def test_the_budget_programs_run(kind, lines, tmp_path):
             base = f.read()
     text = microbit.padded(base, lines)
     assert len(text.splitlines()) == lines
-    assert microbit.runs(text, microbit.core_for(text), str(tmp_path))
+    path = tmp_path / "budget.py"
+    path.write_text(text)
+    hex_path = microbit.build_hex(str(path), out_dir=str(tmp_path), core=microbit.core_for(text))
+    out, reply = microbit.boot(hex_path, then=HEAP_LEFT)
+    assert "Error" not in out, out
+    assert out.splitlines()[-1] == "note %d" % (lines - len(base.splitlines()) - 1)
+    left = reply.split()[0] if reply[:1].isdigit() else "too little for the prompt to parse a line"
+    print("%s grown to %d lines: heap left %s" % (kind, lines, left))
