@@ -45,7 +45,7 @@ class G:
  def __init__(s,fs):
   s.fs=fs
  def near(s,f):
-  return [min(s.fs,key=lambda g:abs(g-f))]
+  return s.fs
  def split(s,iv,f):
   a,b,c,d=iv
   m=a*d+c*b
@@ -167,12 +167,19 @@ def test_bisections_on_a_grid_that_splits_match_cpython(board):
     board.load("pulse")
     board.run(SPLIT_GRID)
     got = [board.call("S", d, s) for d, s in SPLITS]
-    from rangefinder import pulse
+    from rangefinder import grids, pulse
 
     here = {"pulse": pulse}
     exec(SPLIT_GRID, here)
     assert got == [here["S"](d, s) for d, s in SPLITS]
     assert len({line.split()[-1] for line in got}) > 1  # not one run over and over
+    # The hook set by hand above is what grids.Bisection sets: the same runs on CPython.
+    grid = here["G"]([30_000_000, 33_000_000, 40_000_000, 47_000_000, 50_000_000, 64_000_000])
+    for (d, s), line in zip(SPLITS, got):
+        b = grids.Bisection(50_000_000, s, grid=grid)
+        while not b.done:
+            b.feed(pulse.count(d, b.freq_hz))
+        assert " ".join("%d:%d" % x for x in b.result.shots) == line.split(" ", 4)[4]
 
 
 def test_resolves_on_the_board_match_cpython(board):

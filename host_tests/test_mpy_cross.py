@@ -36,12 +36,12 @@ def test_every_module_compiles(tmp_path):
 # vernier.py grew to 2057 B with the checks of its speed and window (3872 B free with both),
 # and to 2072 B with distance_um the best estimate (distance1_um f's alone, combined_um kept).
 # pulse.py was then split in two (interval.py 851 B and 2149 B, pulse.py importing the other
-# after a collection): that ran the 44-line bisection lab where the 2875 B whole did not. Back as
+# after a collection): that ran the 45-line bisection lab where the 2875 B whole did not. Back as
 # one import-free module (2886 B), without its lambda, its comprehension and its _near() helper,
 # it runs a longer program of the lab's kind than the two did, and one that imports both core
 # modules too: on the micro:bit each function costs more heap than its source suggests, and a
 # compile nested in another's import more still (tools/microbit.py fit). With the bisection on a
-# grid moved to grids.py (2634 B) the 60-line program of the lab's kind runs.
+# grid moved to grids.py (pulse.py 2634 B) the 60-line program of the lab's kind runs.
 CORE_BUDGETS = {"pulse.py": 2700, "vernier.py": 2080}
 # The core modules import nothing, not even each other: each can be copied alone onto a board.
 CORE_IMPORTS = {"pulse.py": [], "vernier.py": []}
@@ -61,6 +61,21 @@ def test_core_modules_import_nothing():
         imports = [n for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))]
         names = [n.module if isinstance(n, ast.ImportFrom) else n.names[0].name for n in imports]
         assert names == allowed, name
+
+
+def test_core_modules_have_no_lambda_comprehension_or_inner_function():
+    # Each is a function of its own on the board, and costs its heap: the 60-line program of
+    # the bisection lab's kind ran only once pulse.py had none (tools/microbit.py fit).
+    nested = (ast.Lambda, ast.ListComp, ast.SetComp, ast.DictComp, ast.GeneratorExp)
+    for name in CORE_BUDGETS:
+        with open(os.path.join(ROOT, "lib", "rangefinder", name)) as f:
+            tree = ast.parse(f.read())
+        found = [n.lineno for n in ast.walk(tree) if isinstance(n, nested)]
+        for fn in ast.walk(tree):
+            if isinstance(fn, ast.FunctionDef):
+                found += [n.lineno for s in fn.body for n in ast.walk(s)
+                          if isinstance(n, (ast.FunctionDef, ast.ClassDef))]  # fmt: skip
+        assert not found, "%s: lines %s" % (name, found)
 
 
 def test_stripping_makes_a_relative_import_flat():

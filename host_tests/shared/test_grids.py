@@ -161,9 +161,16 @@ class Offers:
 
 def test_the_bisection_starts_at_the_grid_frequency_nearest_f0_the_first_of_two():
     assert grids.Bisection(50, 10_000, grid=Offers([30, 49, 51, 60])).freq_hz == 49
-    assert grids.Bisection(50, 10_000, grid=Offers([60, 51, 49, 40])).freq_hz == 51
+    assert grids.Bisection(50, 10_000, grid=Offers([0, 200])).freq_hz == 200  # 0 passed over
 
 
 def test_a_grid_with_nothing_near_f0_is_an_error_naming_it():
     raises(ValueError, "grid near f0_hz", grids.Bisection, 50, 10_000, grid=Offers([]))
-    raises(ValueError, "grid near f0_hz", grids.Bisection, 50, 10_000, grid=Offers([0, 200]))
+    raises(ValueError, "grid near f0_hz", grids.Bisection, 50, 10_000, grid=Offers([-5, 0]))
+
+
+def test_with_no_grid_it_is_the_bisection_on_every_whole_hz_shot_for_shot():
+    for d in (0, 1, 1_234_567, 46_415_888):
+        a = drive(grids.Bisection(50_000_000, 10_000), sim.Target(d))
+        b = drive(pulse.Bisection(50_000_000, 10_000), sim.Target(d))
+        assert (a.shots, a.lo_um, a.hi_um, a.status) == (b.shots, b.lo_um, b.hi_um, b.status)

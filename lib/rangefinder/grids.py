@@ -68,14 +68,14 @@ def top_hz(grid):
 
 class Bisection(pulse.Bisection):
     # pulse.Bisection on a board's finite set of frequencies (grid None: on every whole Hz). It
-    # starts at the grid's frequency nearest f0_hz (the first of two as near) and chooses each
-    # next one from what the grid offers near the aim: split(iv, freq_hz) where the grid has it,
-    # else near(freq_hz).
+    # starts at the grid's frequency nearest f0_hz (the first of two as near; offers <= 0 passed
+    # over) and chooses each next one from what the grid offers near the aim: split(iv, freq_hz)
+    # where the grid has it, else near(freq_hz).
     def __init__(self, f0_hz, sigma_um, speed_mm_s=SPEED_MM_S, grid=None):
         pulse.Bisection.__init__(self, f0_hz, sigma_um, speed_mm_s)
         self.grid = grid
         if grid is not None:
-            near = grid.near(f0_hz)
+            near = [f for f in grid.near(f0_hz) if f > 0]
             start = min(near, key=lambda f: abs(f - f0_hz)) if near else None
             positive("grid near f0_hz", start)
             self.freq_hz = start
