@@ -83,9 +83,10 @@ def test_make_microbit_hex_builds_one_hex_per_program():
 
 
 # The budgets, on the emulated board: a 60-line program that imports pulse (the bisection lab
-# grown by plain lines) runs, and so does the longest one importing both core modules that
-# `python tools/microbit.py fit` finds, 20 lines, short of the aim of 30 (docs/boards.md). The
-# heap each leaves is printed, where the prompt can still parse the lines that ask for it.
+# grown by plain lines; `python tools/microbit.py fit`: every length up to 65 runs) runs, and so
+# does a 20-line one importing both core modules, one of the lengths past 8 that happen to run
+# (docs/boards.md): the aim of 30 is not met. The heap each leaves is printed, where the prompt
+# can still parse the lines that ask for it.
 @pytest.mark.parametrize("kind, lines", [("bisection_lab.py", 60), ("both", 20)])
 def test_the_budget_programs_run(kind, lines, tmp_path):
     if kind == "both":

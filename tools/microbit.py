@@ -10,7 +10,7 @@ names (the micro:bit has no directories).
                                            of examples/microbit/) in build/microbit/: the
                                            firmware, the stripped core and the program as main.py
     python tools/microbit.py fit           the longest classroom programs that still run beside
-                                           the core, and with a collection after the imports
+                                           the core, a line at a time
 
 `Microbit` is what host_tests/test_microbit.py uses: it starts QEMU with the serial port on a
 pty, talks to MicroPython's raw REPL through pyserial, uploads files in chunks of about 200 bytes
@@ -182,9 +182,7 @@ def boot(hex_path, timeout=60, qemu=QEMU, then=None):
 
 # `fit`: how long a classroom program may grow beside the core. A program of the bisection lab's
 # kind (the lab itself, then one more plain line at a time) and a short one that imports both
-# core modules. Beside each, the same program with a gc.collect() after its imports, which frees
-# what the compiles left behind before the heap fragments around it (a trick the classroom
-# programs must not need; it shows how much of a figure is the heap's fragmentation).
+# core modules, each grown a line at a time.
 FIT_BOTH = """import pulse
 import vernier
 s = pulse.Bisection(50000000, 10000)
@@ -194,13 +192,6 @@ r = vernier.resolve(vernier.phase(1234567, 1800000000), vernier.phase(1234567, 1
                     1800000000, 25000000)
 print(s.result.distance_um, r.distance_um)
 """
-
-
-def collected(text):
-    # text with "import gc" and "gc.collect()" after its last import line.
-    lines = text.splitlines(True)
-    last = max(i for i, line in enumerate(lines) if re.match(r"(import|from)\s", line))
-    return "".join(lines[: last + 1] + ["import gc\n", "gc.collect()\n"] + lines[last + 1 :])
 
 
 def runs(text, core, work):
@@ -221,21 +212,23 @@ def padded(base, lines):
     return base + "".join("print('note', %d)\n" % i for i in range(lines - len(base.splitlines())))
 
 
-def longest(base, core, work, most=40):
-    # The most lines base + plain lines ("print('note', k)") reaches while it still runs, by
-    # bisection over the number added; None if base fails. Near the edge the board's heap is not
-    # monotonic in a program's length (fragmentation), so this is one length that runs with the
-    # next one failing, not a guarantee for every shorter one.
-    def program(k):
-        return padded(base, len(base.splitlines()) + k)
-
-    if not runs(program(0), core, work):
-        return None
-    lo, hi = 0, most + 1  # program(lo) runs; program(hi) is assumed not to
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        lo, hi = (mid, hi) if runs(program(mid), core, work) else (lo, mid)
-    return len(program(lo).splitlines())
+def lengths(base, core, work, beyond=12):
+    # (every, longest) for base + plain lines ("print('note', k)"): every length up to `every`
+    # runs (None if base fails), and `longest` is the longest that runs of those tried, up to
+    # `beyond` lines past the first that fails. Near the edge the board's heap is not monotonic
+    # in a program's length, so a longer program may run where a shorter one failed: `every` is
+    # what a teacher can count on.
+    n = len(base.splitlines())
+    every = longest = None
+    failed = 0
+    while failed <= beyond:
+        if runs(padded(base, n), core, work):
+            longest = n
+            every = n if every == n - 1 or (every is None and not failed) else every
+        else:
+            failed += 1
+        n += 1
+    return every, longest
 
 
 def fit():
@@ -245,13 +238,10 @@ def fit():
              ("a program that imports both core modules", FIT_BOTH, 30))  # fmt: skip
     with tempfile.TemporaryDirectory() as work:
         for what, base, goal in kinds:
-            core = core_for(base)
-            figures = []
-            for text in (base, collected(base)):
-                n = longest(text, core, work)
-                figures.append("%d lines run" % n if n else "none runs")
-            print("%s: %s (with a gc.collect() after its imports: %s); the goal: %d lines"
-                  % (what, figures[0], figures[1], goal))  # fmt: skip
+            every, longest = lengths(base, core_for(base), work)
+            got = ("every length up to %d lines runs (the longest that ran: %d)" % (every, longest)
+                   if every else "none runs")  # fmt: skip
+            print("%s: %s; the goal: %d lines" % (what, got, goal))
 
 
 def checksum(text):
