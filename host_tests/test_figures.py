@@ -33,7 +33,7 @@ def column(fig, name):
 
 
 def test_fig19_the_bisection_takes_9_steps_at_50_mhz_for_1_cm():
-    fig = figures.fig19()
+    fig = figures.pulsed.fig19()
     assert column(fig, "bisection steps")[50_000_000] == 9
     finc = column(fig, "finc steps")
     # F-inc needs far more below 750 MHz (the paper's "impractical"); it falls as f0 rises.
@@ -41,12 +41,12 @@ def test_fig19_the_bisection_takes_9_steps_at_50_mhz_for_1_cm():
 
 
 def test_fig15_marks_g_max_of_7_5_mhz_at_20_m():
-    g_max = column(figures.fig15(), "G_max hz")
+    g_max = column(figures.pulsed.fig15(), "G_max hz")
     assert abs(next(iter(g_max.values())) - 7_500_000) < 10_000  # c / (2 * 20 m), eq. (26)
 
 
 def test_fig14_the_single_shot_error_is_c_over_4_f0_at_most():
-    fig = figures.fig14()
+    fig = figures.pulsed.fig14()
     for f0, max_um in column(fig, "max error um").items():
         exact = Fraction(250 * C, f0)  # eq. (9): c / (4 f0), as a distance
         assert max_um == math.ceil(exact)
@@ -54,7 +54,7 @@ def test_fig14_the_single_shot_error_is_c_over_4_f0_at_most():
 
 
 def test_fig16_f_inc_errors_stay_within_lemma_1():
-    fig = figures.fig16()
+    fig = figures.pulsed.fig16()
     for g in (1, 3, 5, 7):
         for d, err in column(fig, "G=%dMHz um" % g).items():
             n0 = reference.count(d, 100_000_000, C)
@@ -65,7 +65,7 @@ def test_fig16_f_inc_errors_stay_within_lemma_1():
 
 
 def test_fig20_more_resolution_costs_a_step_per_halving():
-    fig = figures.fig20()
+    fig = figures.pulsed.fig20()
     steps_1mm = column(fig, "sigma=1mm steps")
     steps_10mm = column(fig, "sigma=10mm steps")
     for f0 in steps_1mm:
@@ -96,7 +96,7 @@ def test_every_figure_is_written_with_its_source_in_the_title(tmp_path):
 
 
 def test_the_whole_set_figure_reaches_the_best_the_set_allows():
-    fig = made(figures.whole_set)
+    fig = made(figures.pulsed.whole_set)
     for d, whole, near, best in fig[3]:
         assert whole <= max(10_000, best) * 1.05 + 2, d
         assert near >= whole - 2, d  # near() alone never does better
@@ -104,7 +104,7 @@ def test_the_whole_set_figure_reaches_the_best_the_set_allows():
 
 
 def test_the_wrong_n_figure_follows_the_prediction_where_it_matters():
-    for u_n, measured, predicted in made(figures.wrong_n)[3]:
+    for u_n, measured, predicted in made(figures.phase.wrong_n)[3]:
         if u_n >= 0.3:
             assert 0.5 * predicted - 0.002 <= measured <= 2 * predicted + 0.003, u_n
         else:
@@ -134,7 +134,7 @@ def q_tail(x):
 
 
 def test_goncalves_fig1_is_the_saw_tooth_of_eq_5():
-    rows = rows_of(figures.g_fig1)
+    rows = rows_of(figures.phase.g_fig1)
     for r in rows:
         d = r["distance_um"]
         assert wrapped(r["phase at f turns"], 2 * d * F / C_AIR_UM_S) < 1e-5, d  # eq. (5)
@@ -146,9 +146,9 @@ def test_goncalves_fig1_is_the_saw_tooth_of_eq_5():
 
 
 def test_goncalves_fig2_dn_is_0_or_minus_1_only_below_df_max():
-    d = figures.D_FIG2_UM
+    d = figures.phase.D_FIG2_UM
     df_max = C_AIR_UM_S / (2 * d)  # eq. (10): 30 MHz for 5 m
-    rows = rows_of(figures.g_fig2)
+    rows = rows_of(figures.phase.g_fig2)
     for r in rows:
         x = 2 * d * r["df_hz"] / C_AIR_UM_S
         assert -r["dN = N - N'"] in (math.floor(x), math.floor(x) + 1), r  # eq. (7)
@@ -167,7 +167,7 @@ def test_goncalves_fig2_dn_is_0_or_minus_1_only_below_df_max():
 
 def test_goncalves_fig4_the_sign_of_dphi_gives_dn_inside_d_max():
     d_max = C_AIR_UM_S / (2 * DF)  # eq. (10): 6.0 m
-    rows = rows_of(figures.g_fig4)
+    rows = rows_of(figures.phase.g_fig4)
     assert rows[0]["distance_um"] == 0 and rows[0]["dN by the rule"] == 0  # errata: not D_max
     beyond = 0
     for r in rows:
@@ -183,7 +183,7 @@ def test_goncalves_fig4_the_sign_of_dphi_gives_dn_inside_d_max():
 
 
 def test_goncalves_fig5_d_max_is_c_over_2n_df():
-    rows = rows_of(figures.g_fig5)
+    rows = rows_of(figures.phase.g_fig5)
     for r in rows:
         assert abs(r["D_max um"] - C_AIR_UM_S / (2 * r["df_max_hz"])) <= 1, r  # eq. (10)
     # The paper's set-up: df_max about 30 MHz for a 5 m range (section 6).
@@ -209,7 +209,7 @@ def u_d_expected(f2, d_um, u_deg, u_n=1.15e-8):
 
 
 def test_goncalves_fig6_u_n_is_0_49_and_holds_below_0_5_for_hundreds_of_metres():
-    rows = rows_of(figures.g_fig6)
+    rows = rows_of(figures.phase.g_fig6)
     for r in rows:
         d = r["distance_um"]
         for f in (1e8, 5e8, 1e9, 1.8e9):
@@ -234,7 +234,7 @@ def test_goncalves_fig6_u_n_is_0_49_and_holds_below_0_5_for_hundreds_of_metres()
 
 
 def test_goncalves_fig7_relative_uncertainty_is_1e_6_to_1e_5_at_100_m():
-    rows = rows_of(figures.g_fig7)
+    rows = rows_of(figures.phase.g_fig7)
     assert rows[0]["distance_um"] == 100_000 and rows[-1]["distance_um"] == 1_000_000_000
     key = "U_D / D f'=1.825GHz"
     at_100m = next(r for r in rows if r["distance_um"] == 100_000_000)
@@ -245,7 +245,7 @@ def test_goncalves_fig7_relative_uncertainty_is_1e_6_to_1e_5_at_100_m():
 
 
 def test_the_budget_figure_s_contributions_add_up_to_u():
-    rows = rows_of(figures.budget)
+    rows = rows_of(figures.phase.budget)
     for r in rows:
         d = r["distance_um"]
         n_parts = [v for k, v in r.items() if k.startswith("U_N ")]
@@ -267,8 +267,8 @@ def test_the_budget_figure_s_contributions_add_up_to_u():
 
 
 def test_goncalves_fig9_n_steps_once_and_each_interval_holds_one_integer():
-    rows = rows_of(figures.g_fig9)
-    zero = figures.STAGE_ZERO_UM
+    rows = rows_of(figures.phase.g_fig9)
+    zero = figures.phase.STAGE_ZERO_UM
     # Lambda = 83 mm: one step of N over the 100 mm (eq. 3).
     steps = math.floor(2 * (zero + 100_000) * F / C_AIR_UM_S) - math.floor(
         2 * zero * F / C_AIR_UM_S
@@ -299,24 +299,24 @@ def sweep_checks(make, positions_mm):
 
 
 def test_goncalves_fig10_simulated_sweep_has_u_d_530_um_and_some_wrong_n():
-    rows = sweep_checks(figures.g_fig10, [float(x) for x in range(0, 101, 10)])
+    rows = sweep_checks(figures.phase.g_fig10, [float(x) for x in range(0, 101, 10)])
     wrong = sum(r["wrong N (of 11)"] for r in rows)
     # U_N = 0.47: 2 Q(1 / U_N) = 3 % of readings round to a wrong N, as the paper saw.
     assert 0 < wrong < 0.25 * 121
 
 
 def test_goncalves_fig11_at_4_8_m_is_as_good_as_near_the_start():
-    sweep_checks(figures.g_fig11, [float(x) for x in range(11)])
+    sweep_checks(figures.phase.g_fig11, [float(x) for x in range(11)])
     assert 4_818_000 < C_AIR_UM_S / (2 * DF)  # inside the unambiguous range (eq. 10)
 
 
 def test_the_simulated_experiments_are_deterministic():
-    for make in (figures.g_fig9, figures.g_fig10, figures.g_fig11):
+    for make in (figures.phase.g_fig9, figures.phase.g_fig10, figures.phase.g_fig11):
         assert make() == made(make)
 
 
 def test_the_jitter_figure_s_bounds_hold_and_its_error_meets_cramer_rao():
-    rows = rows_of(figures.jitter_shots)
+    rows = rows_of(figures.pulsed.jitter_shots)
     c_um_per_ps = C_AIR_UM_S / 2e12
     for r in rows:
         k = r["shots"]
@@ -337,7 +337,7 @@ def test_the_jitter_figure_s_bounds_hold_and_its_error_meets_cramer_rao():
 
 
 def test_the_dealiasing_figure_joint_ml_beats_the_pair_as_predicted():
-    rows = rows_of(figures.dealias)
+    rows = rows_of(figures.phase.dealias)
     trials = 600
     for r in rows:
         u = r["u_phi_deg"]
