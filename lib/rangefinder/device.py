@@ -255,11 +255,16 @@ class Rangefinder:
         s = stepper(f0_hz, sigma_um, method, gap_hz, grid, self.speed_mm_s, *model)
         if self.uncalibrated:
             return Failed(s.method, STATUS_UNCALIBRATED, [])
+        return (yield from self._guarded(port, self._run_stepper(s, port, average)))
+
+    def _guarded(self, port, steps):
+        # One measurement at a time, and afterwards (also on an error) a board's shared clocks
+        # go back as they were.
         _one_at_a_time(self)
         self._measuring += 1
         try:
-            return (yield from self._run_stepper(s, port, average))
-        finally:  # also on an error: a board's shared clocks go back as they were
+            return (yield from steps)
+        finally:
             self._measuring -= 1
             _idle(port)
 
@@ -332,13 +337,7 @@ class Rangefinder:
         _check_average(average)
         if self.uncalibrated:
             return Failed("phase", STATUS_UNCALIBRATED, [])
-        _one_at_a_time(self)
-        self._measuring += 1
-        try:
-            return (yield from self._read_phases(freqs_hz, port, average))
-        finally:
-            self._measuring -= 1
-            _idle(port)
+        return (yield from self._guarded(port, self._read_phases(freqs_hz, port, average)))
 
     def _read_phases(self, freqs_hz, port, average):
         points = []

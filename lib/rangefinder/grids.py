@@ -49,12 +49,20 @@ def nearest_edge(iv, min_hz, max_hz, neighbours):
 
 
 def nearest(grid, freq_hz, what="the clock"):
-    # The frequency of `grid` nearest freq_hz: what a board's set_clock makes. None offered is
-    # an error naming `what` cannot.
-    near = grid.near(freq_hz)
+    # The frequency of `grid` nearest freq_hz (the first of two as near; offers <= 0 passed
+    # over): what a board's set_clock makes. None offered is an error naming `what` cannot.
+    near = [f for f in grid.near(freq_hz) if f > 0]
     if not near:
         raise ValueError("%s cannot make anything near %d Hz" % (what, freq_hz))
     return min(near, key=lambda f: abs(f - freq_hz))
+
+
+def offers(grid):
+    # What a bisection may choose from near an aim, as (iv, freq_hz) -> frequencies: the grid's
+    # split() where it has one (its whole set searched for the interval), else its near().
+    if hasattr(grid, "split"):
+        return grid.split
+    return lambda iv, freq_hz: grid.near(freq_hz)
 
 
 def top_hz(grid):
@@ -68,18 +76,13 @@ def top_hz(grid):
 
 class Bisection(pulse.Bisection):
     # pulse.Bisection on a board's finite set of frequencies (grid None: on every whole Hz). It
-    # starts at the grid's frequency nearest f0_hz (the first of two as near; offers <= 0 passed
-    # over) and chooses each next one from what the grid offers near the aim: split(iv, freq_hz)
-    # where the grid has it, else near(freq_hz).
+    # starts at the grid's frequency nearest f0_hz and chooses each next one from its offers().
     def __init__(self, f0_hz, sigma_um, speed_mm_s=SPEED_MM_S, grid=None):
         pulse.Bisection.__init__(self, f0_hz, sigma_um, speed_mm_s)
         self.grid = grid
         if grid is not None:
-            near = [f for f in grid.near(f0_hz) if f > 0]
-            start = min(near, key=lambda f: abs(f - f0_hz)) if near else None
-            positive("grid near f0_hz", start)
-            self.freq_hz = start
-            self._near = grid.split if hasattr(grid, "split") else lambda iv, f: grid.near(f)
+            self.freq_hz = nearest(grid, f0_hz, "the grid near f0_hz")
+            self._near = offers(grid)
 
 
 class Continuous:

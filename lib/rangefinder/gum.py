@@ -280,15 +280,12 @@ def plan_pair(
     return p
 
 
-def plan(range_um, u_phase_deg, target_U_um, *args, **kwargs):
+def plan(range_um, u_phase_deg, target_U_um, u_f_hz=0.0, u_n=0.0, k=2.0, f_max_hz=None,
+         reference=True, speed_mm_s=SPEED_MM_S):  # fmt: skip
     # plan_pair's name before 0.2, in its order then: deprecated (the module plan and
     # si5351.plan are other things).
-    return plan_pair(
-        range_um,
-        target_U_um,
-        u_phase_deg=u_phase_deg,
-        **dict(zip(("u_f_hz", "u_n", "k", "f_max_hz", "reference", "speed_mm_s"), args), **kwargs),
-    )
+    return plan_pair(range_um, target_U_um, u_phase_deg=u_phase_deg, u_f_hz=u_f_hz, u_n=u_n, k=k,
+                     f_max_hz=f_max_hz, reference=reference, speed_mm_s=speed_mm_s)  # fmt: skip
 
 
 def _q(x):

@@ -79,11 +79,9 @@ def edge_near(t_fs, f0_hz, grid, reach_fs):
     aim = max(1, (j0 * _FS + t_fs // 2) // max(t_fs, 1))
     if grid is None:
         offered = [g for g in (aim - 1, aim, aim + 1) if g > 0]
-    elif hasattr(grid, "split"):
-        h = max(reach_fs, 1)
-        offered = grid.split((max(0, t_fs - h), _FS, t_fs + h, _FS), aim)
     else:
-        offered = grid.near(aim)
+        h = max(reach_fs, 1)
+        offered = grids.offers(grid)((max(0, t_fs - h), _FS, t_fs + h, _FS), aim)
     best = None
     for f in offered:
         j = max(1, (t_fs * f + _FS // 2) // _FS)
