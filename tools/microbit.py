@@ -10,7 +10,8 @@ names (the micro:bit has no directories).
                                            of examples/microbit/) in build/microbit/: the
                                            firmware, the stripped core and the program as main.py
     python tools/microbit.py fit           the longest classroom programs that still run beside
-                                           the core, a line at a time
+                                           the core, a line at a time, and with a collection
+                                           after the imports
 
 `Microbit` is what host_tests/test_microbit.py uses: it starts QEMU with the serial port on a
 pty, talks to MicroPython's raw REPL through pyserial, uploads files in chunks of about 200 bytes
@@ -182,7 +183,8 @@ def boot(hex_path, timeout=60, qemu=QEMU, then=None):
 
 # `fit`: how long a classroom program may grow beside the core. A program of the bisection lab's
 # kind (the lab itself, then one more plain line at a time) and a short one that imports both
-# core modules, each grown a line at a time.
+# core modules, each grown a line at a time; beside each, the same with a collection after its
+# imports.
 FIT_BOTH = """import pulse
 import vernier
 s = pulse.Bisection(50000000, 10000)
@@ -231,6 +233,16 @@ def lengths(base, core, work, beyond=12):
     return every, longest
 
 
+def collected(text):
+    # text with "import gc" and "gc.collect()" after its last import line: the compiles'
+    # leftovers freed before the program runs, the most this core leaves a program of the kind
+    # (a trick classroom programs must not need; beside the figure, it tells the core's own cost
+    # from the heap's fragmentation).
+    lines = text.splitlines(True)
+    last = max(i for i, line in enumerate(lines) if re.match(r"(import|from)\s", line))
+    return "".join(lines[: last + 1] + ["import gc\n", "gc.collect()\n"] + lines[last + 1 :])
+
+
 def fit():
     with open(os.path.join(PROGRAMS, "bisection_lab.py")) as f:
         lab = f.read()
@@ -238,10 +250,13 @@ def fit():
              ("a program that imports both core modules", FIT_BOTH, 30))  # fmt: skip
     with tempfile.TemporaryDirectory() as work:
         for what, base, goal in kinds:
-            every, longest = lengths(base, core_for(base), work)
-            got = ("every length up to %d lines runs (the longest that ran: %d)" % (every, longest)
-                   if every else "none runs")  # fmt: skip
-            print("%s: %s; the goal: %d lines" % (what, got, goal))
+            got = []
+            for text in (base, collected(base)):
+                every, longest = lengths(text, core_for(base), work)
+                got.append("every length up to %d lines runs (the longest that ran: %d)"
+                           % (every, longest) if every else "none runs")  # fmt: skip
+            print("%s: %s; with a gc.collect() after its imports: %s; the goal: %d lines"
+                  % (what, got[0], got[1], goal))  # fmt: skip
 
 
 def checksum(text):
