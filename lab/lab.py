@@ -7,7 +7,7 @@ import json
 import sys
 
 import rangefinder
-from rangefinder import pulse, sim, vernier
+from rangefinder import pulse, ranges, sim, vernier
 
 SPEEDS = {"light": pulse.SPEED_MM_S, "sound": 343_000}  # light in standard air; sound at 20 C
 
@@ -88,8 +88,8 @@ class BisectionLab:
 
 
 def _sawtooth(xs, freq_hz, speed_mm_s):
-    # The noiseless phase of a target at each x, from the simulated board.
-    return [sim.Target(x, speed_mm_s).phase(freq_hz) for x in xs]
+    # The noiseless phase of a target at each x (eq. 5).
+    return [vernier.phase(x, freq_hz, speed_mm_s) for x in xs]
 
 
 def vernier_lab(distance_um, f_hz, df_hz, noise_mdeg="0", seed="1", speed="light"):
@@ -101,8 +101,8 @@ def vernier_lab(distance_um, f_hz, df_hz, noise_mdeg="0", seed="1", speed="light
     f2 = f + df
     p1, p2 = t.phase(f), t.phase(f2)
     r = vernier.resolve(p1, p2, f, df, s, u_phase_mdeg=u)
-    d_max = 500 * s // df  # eq. (10)
-    lam = 500 * s // f  # eq. (4)
+    d_max = ranges.range_um(df, s)  # eq. (10)
+    lam = ranges.ambiguity_um(f, s)  # eq. (4)
     full = [d_max * i // 200 for i in range(201)]
     dphi = [(b - a) % vernier.TURN for a, b in zip(_sawtooth(full, f, s), _sawtooth(full, f2, s))]
     z0 = max(0, d - 3 * lam)

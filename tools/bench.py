@@ -245,8 +245,7 @@ def dither_on_a_set(targets=200):
     # such an edge existed: that part is the search's, not the set's.
     from fractions import Fraction
 
-    grid = grids.rp2040_pll(divider=2, min_hz=24_000_000, sys_min_hz=48_000_000,
-                            sys_max_hz=133_000_000)  # fmt: skip
+    grid = board_sets()["rf_pico_pio"]
     rows = []
     for j_ps in (50, 300):
         rng = random.Random(j_ps)
@@ -338,10 +337,18 @@ def microbit_fit():
     return microbit("fit") or []
 
 
+def machine_independent():
+    # The figures that do not depend on the machine (host_tests/test_docs_benchmarks.py holds
+    # docs/benchmarks.md to them).
+    return {"shots": shots_table(), "sets": sets_table(), "jitter": jitter_table(),
+            "dither_set": dither_on_a_set(), "multifreq": multifreq_table(),
+            "float32": float32_vernier(),
+            "sizes": [{"module": m, "source": a, "stripped": b, "mpy": c}
+                      for m, a, b, c in sizes()]}  # fmt: skip
+
+
 def main():
-    out = {"shots": shots_table(), "sets": sets_table(), "jitter": jitter_table(),
-           "dither_set": dither_on_a_set(), "multifreq": multifreq_table(),
-           "float32": float32_vernier()}  # fmt: skip
+    out = machine_independent()
     out["unix"] = micropython_figures([os.path.join(ROOT, ".venv", "bin", "micropython")])
     os.makedirs(os.path.join(ROOT, "build", "vectors"), exist_ok=True)  # run.mjs copies it in
     wasm_runner = os.path.join(ROOT, "wasm", "run.mjs")
@@ -349,7 +356,6 @@ def main():
         out["wasm"] = micropython_figures(["node", wasm_runner])
     out["microbit"] = microbit_heap()
     out["microbit_fit"] = microbit_fit()
-    out["sizes"] = [{"module": m, "source": a, "stripped": b, "mpy": c} for m, a, b, c in sizes()]
     os.makedirs(os.path.join(ROOT, "build"), exist_ok=True)
     with open(os.path.join(ROOT, "build", "bench.json"), "w") as f:
         json.dump(out, f, indent=1)
@@ -358,8 +364,8 @@ def main():
         report(out)
     print(text.getvalue(), end="")
     with open(os.path.join(ROOT, "docs", "benchmarks.md"), "w") as f:
-        f.write(DOC_HEAD + "\n" + text.getvalue().replace("\n(written to build/bench.json)\n", "")
-                + DOC_TAIL)  # fmt: skip
+        f.write(DOC_HEAD + "\n" + text.getvalue() + DOC_TAIL)
+    print("\n(written to build/bench.json)")
 
 
 DOC_HEAD = """# Benchmarks
@@ -498,7 +504,6 @@ def report(out):
         print("  " + line)
     print("\n.mpy sizes: " + ", ".join("%s %d B" % (os.path.basename(r["module"]), r["mpy"])
                                       for r in out["sizes"]))  # fmt: skip
-    print("\n(written to build/bench.json)")
 
 
 if __name__ == "__main__":

@@ -19,10 +19,6 @@ MHZ = 1_000_000
 D_MAX_UM = 20_000_000  # the paper's maximum distance for Figs. 14-17
 
 
-def counts_at(d_um, f0_hz):
-    return pulse.count(d_um, f0_hz)
-
-
 def fig6():
     # tau+ (eq. 15), the timing error, shown as the distance it stands for (c tau / 2), against
     # f0 for N0 = 1, 5, 10, 20, with G = 10 MHz.
@@ -37,7 +33,7 @@ def fig14():
     # The single shot at 20 m: its maximum error c / (4 f0) (eq. 9) and the actual one.
     rows = []
     for f0 in range(10 * MHZ, 1001 * MHZ, 10 * MHZ):
-        r = sweep.single_shot(counts_at(D_MAX_UM, f0), f0)
+        r = sweep.single_shot(pulse.count(D_MAX_UM, f0), f0)
         rows.append([f0, plan.max_error_um(f0), abs(r.distance_um - D_MAX_UM)])
     return ("Fig. 14", "Spatial error of a single shot against f0, target at 20 m (eq. 9)",
             ["f0_hz", "max error um", "error um"], rows)  # fmt: skip
@@ -50,7 +46,7 @@ def fig15():
     for g in range(MHZ // 2, 15 * MHZ + 1, MHZ // 2):
         row = [g]
         for f0 in (50 * MHZ, 100 * MHZ, 200 * MHZ):
-            row.append(plan.finc_resolution_um(f0, g, counts_at(D_MAX_UM, f0)))
+            row.append(plan.finc_resolution_um(f0, g, pulse.count(D_MAX_UM, f0)))
         rows.append(row + [plan.gap_max_hz(D_MAX_UM)])
     return ("Fig. 15", "Spatial error of F-inc against G, d_max = 20 m (eqs. 15, 26)",
             ["gap_hz", "f0=50MHz um", "f0=100MHz um", "f0=200MHz um", "G_max hz"],
@@ -75,7 +71,7 @@ def fig16():
 
 def finc_gap_for(f0_hz, sigma_um, d_max_um=D_MAX_UM):
     # The largest whole-Hz G whose resolution (eq. 15) at d_max is within sigma (bisection).
-    n0 = counts_at(d_max_um, f0_hz)
+    n0 = pulse.count(d_max_um, f0_hz)
     lo, hi = 0, f0_hz - 1
     while hi - lo > 1:
         mid = (lo + hi) // 2
@@ -99,7 +95,7 @@ def fig17():
 def finc_steps(f0_hz, sigma_um):
     # eq. (16) for the target at d_max, with the G of Fig. 17.
     g = finc_gap_for(f0_hz, sigma_um)
-    n0 = counts_at(D_MAX_UM, f0_hz)
+    n0 = pulse.count(D_MAX_UM, f0_hz)
     return plan.finc_max_steps(f0_hz, g, n0) if g and n0 else None
 
 
@@ -128,9 +124,9 @@ def fig20():
 def whole_set():
     # Beyond the papers: the bisection on the RP2040 PLL's whole-kHz set (divider 2) against the
     # best that set allows (a shot at every frequency, intersected), and near() alone beside it.
-    sys.path.insert(0, os.path.join(ROOT, "tools"))
-    import bench
     from rangefinder import grids
+
+    bench = _bench()
 
     grid = grids.rp2040_pll(divider=2)
     rows = []

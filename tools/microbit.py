@@ -81,15 +81,9 @@ def imported(text):
 
 
 def core_for(program_text):
-    # The stripped core modules a program needs: those it imports, and those they import.
-    core = stripped_core()
-    needs, todo = set(), imported(program_text)
-    while todo:
-        name = todo.pop() + ".py"
-        if name in core and name not in needs:
-            needs.add(name)
-            todo |= imported(core[name])
-    return {name: text for name, text in core.items() if name in needs}
+    # The stripped core modules a program imports (they import nothing themselves).
+    needs = imported(program_text)
+    return {name: text for name, text in stripped_core().items() if name[:-3] in needs}
 
 
 def on_cpython(program):
@@ -610,7 +604,7 @@ def main(argv):
             elif argv[1] == "mem":
                 mb.run("import gc")
                 print("free after a soft reset: %d B" % mb.mem_free())
-                taught = ("pulse", "vernier")  # what a program imports (pulse takes interval)
+                taught = [name[:-3] for name in CORE]
                 for name in taught:
                     mb.soft_reset()
                     mb.load(name)
