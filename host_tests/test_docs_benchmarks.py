@@ -14,12 +14,7 @@ import bench  # noqa: E402
 
 
 def test_the_machine_independent_tables_are_what_the_code_prints():
-    out = {"shots": bench.shots_table(), "sets": bench.sets_table(),
-           "jitter": bench.jitter_table(), "dither_set": bench.dither_on_a_set(),
-           "multifreq": bench.multifreq_table(),
-           "float32": bench.float32_vernier(), "microbit": {},
-           "sizes": [{"module": m, "source": a, "stripped": b, "mpy": c}
-                     for m, a, b, c in bench.sizes()]}  # fmt: skip
+    out = dict(bench.machine_independent(), microbit={})
     text = io.StringIO()
     with contextlib.redirect_stdout(text):
         bench.report(out)

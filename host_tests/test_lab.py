@@ -5,16 +5,16 @@ output. A screenshot goes to build/lab.png."""
 
 import os
 import re
-import shutil
-import subprocess
 import sys
 import threading
 import urllib.error
 import urllib.request
 
 import pytest
+import reference
 from conftest import ROOT
 from playwright.sync_api import sync_playwright
+from test_wasm import ensure_port
 
 from rangefinder import pulse, sim, vernier
 
@@ -23,24 +23,6 @@ import serve  # noqa: E402
 
 CHROMIUM = "/usr/bin/chromium"  # Debian's; Playwright's own browser download is not used
 SHOT = os.path.join(ROOT, "build", "lab.png")
-SOUND_MM_S = 343_000
-
-
-def ensure_port():
-    # The pinned MicroPython WebAssembly port in wasm/node_modules (npm ci, once).
-    if os.path.exists(os.path.join(ROOT, serve.PORT_DIR, "micropython.mjs")):
-        return
-    npm = shutil.which("npm")
-    if npm is None:
-        pytest.fail("no npm command: the lab needs the MicroPython port (apt-get install -y npm)")
-    p = subprocess.run(
-        [npm, "ci", "--no-audit", "--no-fund"],
-        cwd=os.path.join(ROOT, "wasm"),
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert p.returncode == 0, "npm ci failed:\n" + p.stderr[-3000:]
 
 
 @pytest.fixture(scope="module")
@@ -173,7 +155,7 @@ def test_bisection_shot_by_shot_is_cpythons(page):
 
 def test_bisection_for_sound_runs_to_the_end(page):
     d, f0, sigma = 1_234_567, 100_000, 1_000  # an ultrasonic set-up: 100 kHz, 1 mm
-    shots, r = cpython_bisection(d, f0, sigma, SOUND_MM_S)
+    shots, r = cpython_bisection(d, f0, sigma, reference.SPEED_SOUND)
     set_inputs(page, **{"b-distance": d, "b-f0": f0, "b-sigma": sigma})
     page.select_option("#b-speed", "sound")
     page.click("#b-start")
@@ -254,10 +236,7 @@ def test_repl_shows_a_last_expressions_value_and_takes_pasted_prompts(page):
               "10_000)\n>>> while not s.done:\n...     s.feed(pulse.count(1_234_567, s.freq_hz))"
               "\n...\n>>> s.result.lo_um, s.result.hi_um")  # fmt: skip
     page.click("#r-run")
-    s = pulse.Bisection(50_000_000, 10_000)
-    while not s.done:
-        s.feed(pulse.count(1_234_567, s.freq_hz))
-    r = s.result
+    r = cpython_bisection(1_234_567, 50_000_000, 10_000)[1]
     assert page.inner_text("#r-out").rstrip().endswith(repr((r.lo_um, r.hi_um)))
     page.fill("#r-code", "s.done")  # one expression, from the names of the run before
     page.click("#r-run")

@@ -49,18 +49,27 @@ def test_a_classroom_program_is_30_to_60_lines(program):
         assert 30 <= len(f.read().splitlines()) <= 60
 
 
+@pytest.fixture(scope="module")
+def booted(tmp_path_factory):
+    # {program: (what main.py printed, the reply to HEAP_LEFT)}: each program's .hex built and
+    # booted once, as a teacher flashes it.
+    out = {}
+    for program in PROGRAMS:
+        hex_path = microbit.build_hex(program, out_dir=str(tmp_path_factory.mktemp("hex")))
+        out[program] = microbit.boot(hex_path, then=HEAP_LEFT)
+    return out
+
+
 @pytest.mark.parametrize("program", PROGRAMS, ids=os.path.basename)
-def test_the_hex_of_a_program_boots_and_prints_what_cpython_prints(program, tmp_path):
-    hex_path = microbit.build_hex(program, out_dir=str(tmp_path / "hex"))
-    got = microbit.boot(hex_path)
+def test_the_hex_of_a_program_boots_and_prints_what_cpython_prints(program, booted):
+    got = booted[program][0]
     assert "Error" not in got, got
     assert got == microbit.on_cpython(program)
 
 
 @pytest.mark.parametrize("program", [p for p in PROGRAMS if p.endswith("vernier_lab.py")])
-def test_a_program_leaves_heap_to_spare_on_the_board(program, tmp_path):
-    hex_path = microbit.build_hex(program, out_dir=str(tmp_path / "hex"))
-    _, reply = microbit.boot(hex_path, then=HEAP_LEFT)
+def test_a_program_leaves_heap_to_spare_on_the_board(program, booted):
+    reply = booted[program][1]
     free = int(reply.split()[0])
     print("%s: %d B of heap free when it ends" % (os.path.basename(program), free))
     assert free >= HEAP_LEFT_MIN[os.path.basename(program)]
@@ -98,7 +107,7 @@ def test_the_budget_programs_run(kind, lines, tmp_path):
     assert len(text.splitlines()) == lines
     path = tmp_path / "budget.py"
     path.write_text(text)
-    hex_path = microbit.build_hex(str(path), out_dir=str(tmp_path), core=microbit.core_for(text))
+    hex_path = microbit.build_hex(str(path), out_dir=str(tmp_path))
     out, reply = microbit.boot(hex_path, then=HEAP_LEFT)
     assert "Error" not in out, out
     assert out.splitlines()[-1] == "note %d" % (lines - len(base.splitlines()) - 1)

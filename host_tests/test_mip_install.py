@@ -16,6 +16,7 @@ import urllib.request
 import pytest
 from conftest import ROOT
 from mpremote import mip
+from test_micropython import MICROPYTHON
 
 PACKAGES = sorted(
     f for f in os.listdir(ROOT) if f.startswith("package-rf_") and f.endswith(".json")
@@ -24,7 +25,6 @@ sys.path.insert(0, os.path.join(ROOT, "tools"))
 import packages  # noqa: E402
 
 SLUG = packages.repository()  # where the library is published, in mip's form (pyproject.toml)
-MICROPYTHON = os.path.join(ROOT, ".venv", "bin", "micropython")
 RAW = "https://raw.githubusercontent.com/%s/" % SLUG[len("github:") :]
 
 

@@ -43,8 +43,6 @@ def test_every_module_compiles(tmp_path):
 # compile nested in another's import more still (tools/microbit.py fit). With the bisection on a
 # grid moved to grids.py (pulse.py 2634 B) the 60-line program of the lab's kind runs.
 CORE_BUDGETS = {"pulse.py": 2700, "vernier.py": 2080}
-# The core modules import nothing, not even each other: each can be copied alone onto a board.
-CORE_IMPORTS = {"pulse.py": [], "vernier.py": []}
 
 
 def test_core_modules_fit_the_micro_bit_budget():
@@ -55,12 +53,12 @@ def test_core_modules_fit_the_micro_bit_budget():
 
 
 def test_core_modules_import_nothing():
-    for name, allowed in CORE_IMPORTS.items():
+    # Not even each other: each can be copied alone onto a board.
+    for name in CORE_BUDGETS:
         with open(os.path.join(ROOT, "lib", "rangefinder", name)) as f:
             tree = ast.parse(f.read())
         imports = [n for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))]
-        names = [n.module if isinstance(n, ast.ImportFrom) else n.names[0].name for n in imports]
-        assert names == allowed, name
+        assert imports == [], name
 
 
 def test_core_modules_have_no_lambda_comprehension_or_inner_function():
@@ -84,20 +82,14 @@ def test_stripping_makes_a_relative_import_flat():
 
 
 def stripped(tmp_path, name):
-    # The core module `name` as the micro:bit gets it (tools/strip.py), imported with the other
-    # core modules stripped beside it under their flat names (as `name`_stripped).
-    for other in CORE_BUDGETS:
-        with open(os.path.join(ROOT, "lib", "rangefinder", other)) as f:
-            text = strip.strip(f.read())
-        flat = other if other != name + ".py" else name + "_stripped.py"
-        (tmp_path / flat).write_text(text)
+    # The core module `name` as the micro:bit gets it (tools/strip.py), as `name`_stripped.
+    with open(os.path.join(ROOT, "lib", "rangefinder", name + ".py")) as f:
+        (tmp_path / (name + "_stripped.py")).write_text(strip.strip(f.read()))
     sys.path.insert(0, str(tmp_path))
     try:
         return importlib.import_module(name + "_stripped")
     finally:
         sys.path.remove(str(tmp_path))
-        for other in CORE_BUDGETS:
-            sys.modules.pop(other[:-3], None)
 
 
 def test_stripped_core_behaves_like_the_source(tmp_path):

@@ -27,7 +27,6 @@ def test_the_readme_fits_on_one_screen():
 
 def produced_messages():
     # The calls whose messages docs/methods.md quotes under Errors.
-    sys.path.insert(0, os.path.join(ROOT, "lib"))
     from rangefinder import plan, pulse, sweep
 
     calls = [
@@ -36,7 +35,6 @@ def produced_messages():
         lambda: plan.resolution_um(50_000_000, float("nan")),
     ]
     b = pulse.Bisection(50_000_000, 10_000)
-    b.feed(4)
     while not b.done:
         b.feed(4)
     calls.append(lambda: b.feed(4))
@@ -54,7 +52,7 @@ def test_every_error_message_the_docs_quote_is_the_code_s():
         text = f.read()
     section = text[text.index("### Errors") :]
     section = section[: section.index("\n## ")] if "\n## " in section else section
-    quoted = [q for q in section.split("`")[1::2] if " " in q and "must" in q or "done" in q]
+    quoted = [q for q in section.split("`")[1::2] if (" " in q and "must" in q) or "done" in q]
     produced = produced_messages()
     assert len(produced) == 4
     for q in quoted:

@@ -23,12 +23,8 @@ SHARED = sorted(
 )
 
 
-@pytest.fixture(scope="module")
-def node():
-    # node, with the pinned port installed into wasm/node_modules (npm ci, once).
-    exe = shutil.which("node")
-    if exe is None:
-        pytest.fail("no node command: the WebAssembly tier needs node and npm (apt nodejs npm)")
+def ensure_port():
+    # The pinned MicroPython WebAssembly port in wasm/node_modules (npm ci, once).
     if not os.path.exists(PORT):
         npm = shutil.which("npm")
         if npm is None:
@@ -41,6 +37,15 @@ def node():
             timeout=300,
         )
         assert p.returncode == 0 and os.path.exists(PORT), "npm ci failed:\n" + p.stderr[-3000:]
+
+
+@pytest.fixture(scope="module")
+def node():
+    # node, with the port installed.
+    exe = shutil.which("node")
+    if exe is None:
+        pytest.fail("no node command: the WebAssembly tier needs node and npm (apt nodejs npm)")
+    ensure_port()
     return exe
 
 
