@@ -1,7 +1,8 @@
 """The classroom programs of examples/microbit/ as a teacher ships them: `make microbit-hex` builds
-one .hex per program (the firmware, the stripped core modules it imports and the program as
-main.py, by @microbit/microbit-fs), and the emulated board that boots that very .hex prints what
-CPython prints for the same program and the same stripped modules."""
+one .hex per program (tools/microbit_fw.py's firmware, the stripped core modules it imports,
+precompiled, and the program as main.py, by @microbit/microbit-fs), and the emulated board that
+boots that very .hex prints what CPython prints for the same program and the same stripped
+modules."""
 
 import glob
 import os
@@ -10,18 +11,22 @@ import sys
 
 import pytest
 from conftest import ROOT
+from test_microbit import BISECT, BISECTIONS, RESOLVE, VERNIERS
+from vector_runs import resolve_case, run_case
 
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import microbit  # noqa: E402
+import microbit_fw  # noqa: E402
 
 PROGRAMS = sorted(glob.glob(os.path.join(ROOT, "examples", "microbit", "*.py")))
 # The heap a program leaves when it ends, typed at the prompt afterwards, as measured when the
-# budget was written: the Vernier lab 6496 B. The bisection lab leaves too little for the
-# prompt's parser to take a line ("MemoryError: parser could not allocate enough memory"), so
-# its heap is measured by its running at all, in the test above.
-HEAP_LEFT_MIN = {"vernier_lab.py": 5000}
-# Typed at the prompt once main.py is done, with what it imported still there.
-# One short line at a time: the bisection lab leaves too little for the parser to take them as one.
+# budget was written: the Vernier lab 7376 B. The bisection and two-methods labs leave the
+# prompt's parser no block large enough to take a line ("MemoryError: parser could not allocate
+# enough memory"; Ctrl-D, a soft reset, frees the heap), so theirs is measured by their running
+# at all, and by the budget test below.
+HEAP_LEFT_MIN = {"vernier_lab.py": 6000}
+# Typed at the prompt once main.py is done, with what it imported still there. One short line at
+# a time: a program may leave too little for the parser to take them as one.
 HEAP_LEFT = ["import gc", "gc.collect()", "gc.mem_free()"]
 
 
@@ -39,8 +44,46 @@ def test_a_hex_gets_the_core_modules_its_program_imports(program, core):
     assert sorted(microbit.core_for(program)) == core
 
 
-def test_there_are_the_bisection_and_the_vernier_labs():
-    assert [os.path.basename(p) for p in PROGRAMS] == ["bisection_lab.py", "vernier_lab.py"]
+def test_there_are_the_bisection_the_vernier_and_the_two_methods_labs():
+    assert [os.path.basename(p) for p in PROGRAMS] == [
+        "bisection_lab.py",
+        "two_methods_lab.py",
+        "vernier_lab.py",
+    ]
+
+
+def test_a_hex_carries_its_core_modules_precompiled(tmp_path):
+    # What the board's file system holds, listed by the board itself.
+    path = tmp_path / "ls.py"
+    path.write_text("import os\nprint(sorted(os.listdir()))\nimport pulse, vernier\nprint('ok')\n")
+    out = microbit.boot(microbit.build_hex(str(path), out_dir=str(tmp_path)))
+    assert out == "['main.py', 'pulse.mpy', 'vernier.mpy']\nok\n"
+
+
+def test_the_precompiled_core_gives_the_answers_of_the_source_core(tmp_path):
+    # The oracle's bisections and the paper's resolves, run by main.py from the .mpy modules that
+    # tools/microbit_fw.py's cross-compiler made, against CPython's: the same, line for line. A
+    # few dozen cases per program: main.py's own parse tree must fit the heap too.
+    jobs = [("B", [c[1:4] for c in BISECTIONS], [run_case(c)[1] for c in BISECTIONS])]
+    for i in range(0, len(VERNIERS), 30):
+        cases = VERNIERS[i : i + 30]
+        jobs.append(("R", [c[:5] for c in cases], [resolve_case(c)[1] for c in cases]))
+    for k, (helper, cases, want) in enumerate(jobs):
+        program = "import pulse\nimport vernier\n%s%s" % (BISECT, RESOLVE)
+        program += "for c in %r:\n print(%s(*c))\n" % (cases, helper)
+        path = tmp_path / ("vectors%d.py" % k)
+        path.write_text(program)
+        out = microbit.boot(microbit.build_hex(str(path), out_dir=str(tmp_path)), timeout=120)
+        assert out.splitlines() == want
+
+
+def test_the_firmware_interns_the_core_names_and_strings():
+    # In flash, not in the heap: every name and string constant of the stripped core.
+    qstrs = microbit_fw.core_qstrs(microbit_fw.stripped_core())
+    for q in ("pulse.py", "vernier", "Bisection", "freq_hz", "u_phase_mdeg", "ambiguous"):
+        assert q in qstrs
+    assert "%s must be an int > 0, got %r" in qstrs
+    assert "def" not in qstrs and "return" not in qstrs  # keywords are not strings
 
 
 @pytest.mark.parametrize("program", PROGRAMS, ids=os.path.basename)
@@ -67,7 +110,7 @@ def test_the_hex_of_a_program_boots_and_prints_what_cpython_prints(program, boot
     assert got == microbit.on_cpython(program)
 
 
-@pytest.mark.parametrize("program", [p for p in PROGRAMS if p.endswith("vernier_lab.py")])
+@pytest.mark.parametrize("program", [p for p in PROGRAMS if os.path.basename(p) in HEAP_LEFT_MIN])
 def test_a_program_leaves_heap_to_spare_on_the_board(program, booted):
     reply = booted[program][1]
     free = int(reply.split()[0])
@@ -91,25 +134,38 @@ def test_make_microbit_hex_builds_one_hex_per_program():
             assert f.readline().startswith(":")  # Intel hex
 
 
-# The budgets, on the emulated board: a 60-line program that imports pulse (the bisection lab
-# grown by plain lines; `python tools/microbit.py fit`: every length up to 65 runs) runs, and so
-# does a 20-line one importing both core modules, one of the lengths past 8 that happen to run
-# (docs/boards.md): the aim of 30 is not met. The heap each leaves is printed, where the prompt
-# can still parse the lines that ask for it.
-@pytest.mark.parametrize("kind, lines", [("bisection_lab.py", 60), ("both", 20)])
+# The budgets, on the emulated board, from the .hex a teacher flashes: a 60-line program that
+# imports pulse (the bisection lab grown by plain lines) and a 30-line one that imports both
+# core modules run, each ending with three lines that print the heap it leaves. `python
+# tools/microbit.py fit` finds every length up to 107 and 83 lines running (docs/boards.md).
+HEAP_REPORT = "import gc\ngc.collect()\nprint('heap left', gc.mem_free())\n"
+
+
+@pytest.mark.parametrize("kind, lines", [("bisection_lab.py", 60), ("both", 30)])
 def test_the_budget_programs_run(kind, lines, tmp_path):
     if kind == "both":
         base = microbit.FIT_BOTH
     else:
         with open(os.path.join(microbit.PROGRAMS, kind)) as f:
             base = f.read()
-    text = microbit.padded(base, lines)
+    text = microbit.padded(base, lines - 3) + HEAP_REPORT
     assert len(text.splitlines()) == lines
     path = tmp_path / "budget.py"
     path.write_text(text)
-    hex_path = microbit.build_hex(str(path), out_dir=str(tmp_path))
-    out, reply = microbit.boot(hex_path, then=HEAP_LEFT)
+    out = microbit.boot(microbit.build_hex(str(path), out_dir=str(tmp_path)))
     assert "Error" not in out, out
-    assert out.splitlines()[-1] == "note %d" % (lines - len(base.splitlines()) - 1)
-    left = reply.split()[0] if reply[:1].isdigit() else "too little for the prompt to parse a line"
-    print("%s grown to %d lines: heap left %s" % (kind, lines, left))
+    *_, last_note, report = out.splitlines()
+    assert last_note == "note %d" % (lines - 3 - len(base.splitlines()) - 1)
+    left = int(report.split()[-1])
+    print("%s grown to %d lines: heap left %d B" % (kind, lines, left))
+    assert left >= 1024
+
+
+SINGLE_MODULE_LABS = [p for p in PROGRAMS if "two_methods" not in p]
+
+
+@pytest.mark.parametrize("program", SINGLE_MODULE_LABS, ids=os.path.basename)
+def test_a_single_module_lab_runs_on_the_stock_firmware_with_the_core_as_source(program, tmp_path):
+    # Debian's firmware with pulse.py or vernier.py on it (as `ufs put` copies them): the same.
+    out = microbit.boot(microbit.build_hex(program, out_dir=str(tmp_path), stock=True))
+    assert out == microbit.on_cpython(program)

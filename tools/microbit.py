@@ -40,11 +40,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 
-from strip import strip  # noqa: E402
+import microbit_fw  # noqa: E402
+from microbit_fw import CORE, stripped_core  # noqa: E402, F401 - the core, as boards get it
 
 FIRMWARE = "/usr/share/firmware-microbit-micropython/firmware.hex"
 QEMU = "qemu-system-arm"
-CORE = ("pulse.py", "vernier.py")  # from lib/rangefinder/, put as flat files
 CHUNK = 200  # characters of file text per raw-REPL exec
 RAW_BANNER = b"raw REPL; CTRL-B to exit\r\n>"
 APT_HINT = "apt-get install qemu-system-arm firmware-microbit-micropython (tools/system_deps.sh)"
@@ -61,15 +61,6 @@ class BoardError(Exception):
 
 class Garbled(Exception):
     """A reply that does not follow the raw-REPL protocol (retried)."""
-
-
-def stripped_core():
-    # {flat name: stripped source} of the core modules, as the micro:bit imports them.
-    out = {}
-    for name in CORE:
-        with open(os.path.join(ROOT, "lib", "rangefinder", name)) as f:
-            out[name] = strip(f.read())
-    return out
 
 
 def imported(text):
@@ -102,10 +93,22 @@ def on_cpython(program):
     return p.stdout
 
 
-def build_hex(program, out_dir=HEX_DIR, firmware=FIRMWARE, core=None):
+def precompiled(core):
+    # {flat name: stripped source} -> {NAME.mpy: bytes}: the core modules compiled for the
+    # firmware the classroom .hex files carry (tools/microbit_fw.py), which imports them without
+    # compiling them in its heap.
+    try:
+        return {n[:-3] + ".mpy": microbit_fw.compile_mpy(text, n) for n, text in core.items()}
+    except microbit_fw.BuildError as e:
+        raise BoardError(str(e)) from None
+
+
+def build_hex(program, out_dir=HEX_DIR, stock=False):
     # program.py -> out_dir/program.hex: the firmware with the program as main.py and the core
-    # modules it needs (or the {flat name: text} given as core), by @microbit/microbit-fs (npm ci
-    # in tools/microbit_hex/ the first time).
+    # modules it imports, by @microbit/microbit-fs (npm ci in tools/microbit_hex/ the first time).
+    # As a teacher gets it: tools/microbit_fw.py's firmware with the core precompiled (.mpy);
+    # stock=True: Debian's firmware with the stripped core as source (.py), what `ufs put` of the
+    # .py files gives a stock board.
     node, npm = shutil.which("node"), shutil.which("npm")
     if node is None or npm is None:
         raise BoardError("micro:bit .hex: needs node and npm (apt-get install nodejs npm)")
@@ -118,11 +121,21 @@ def build_hex(program, out_dir=HEX_DIR, firmware=FIRMWARE, core=None):
     with open(program) as f:
         text = f.read()
     name = os.path.splitext(os.path.basename(program))[0]
+    core = core_for(text)
+    if stock:
+        firmware = FIRMWARE
+        files = {flat: flat_text.encode() for flat, flat_text in core.items()}
+    else:
+        try:
+            firmware = microbit_fw.ensure()[0]
+        except microbit_fw.BuildError as e:
+            raise BoardError(str(e)) from None
+        files = precompiled(core)
     specs = ["main.py=" + os.path.abspath(program)]
-    for flat, flat_text in (core_for(text) if core is None else core).items():
+    for flat, data in files.items():
         path = os.path.join(out_dir, flat)
-        with open(path, "w") as f:
-            f.write(flat_text)
+        with open(path, "wb") as f:
+            f.write(data)
         specs.append(flat + "=" + path)
     out = os.path.join(out_dir, name + ".hex")
     p = subprocess.run([node, os.path.join(HEX_TOOL, "hex.mjs"), firmware, out] + specs,
@@ -177,8 +190,8 @@ def boot(hex_path, timeout=60, qemu=QEMU, then=None):
 
 # `fit`: how long a classroom program may grow beside the core. A program of the bisection lab's
 # kind (the lab itself, then one more plain line at a time) and a short one that imports both
-# core modules, each grown a line at a time; beside each, the same with a collection after its
-# imports.
+# core modules, each grown a line at a time, from the .hex a teacher flashes; beside each, the
+# same on Debian's firmware with the core as source, which the board compiles in its heap.
 FIT_BOTH = """import pulse
 import vernier
 s = pulse.Bisection(50000000, 10000)
@@ -190,15 +203,18 @@ print(s.result.distance_um, r.distance_um)
 """
 
 
-def runs(text, core, work):
-    # Whether the program runs to its end on the emulated board (a MemoryError is a no).
+def runs(text, work, stock=False):
+    # Whether the program runs to its end on the emulated board, from its .hex (build_hex): a
+    # MemoryError is a no, and so is a board that never gets back to its prompt (out of heap,
+    # the collector runs at every allocation).
     path = os.path.join(work, "fit.py")
     with open(path, "w") as f:
         f.write(text)
     try:
-        return "Error" not in boot(build_hex(path, out_dir=work, core=core), timeout=30)
+        out = boot(build_hex(path, out_dir=work, stock=stock), timeout=30)
+        return re.search(r"^\w+Error\b", out, re.M) is None
     except BoardError as e:
-        if "MemoryError" in str(e):
+        if "MemoryError" in str(e) or "no prompt within" in str(e):
             return False
         raise
 
@@ -208,33 +224,23 @@ def padded(base, lines):
     return base + "".join("print('note', %d)\n" % i for i in range(lines - len(base.splitlines())))
 
 
-def lengths(base, core, work, beyond=12):
+def lengths(base, work, stock=False, beyond=8):
     # (every, longest) for base + plain lines ("print('note', k)"): every length up to `every`
     # runs (None if base fails), and `longest` is the longest that runs of those tried, up to
-    # `beyond` lines past the first that fails. Near the edge the board's heap is not monotonic
-    # in a program's length, so a longer program may run where a shorter one failed: `every` is
-    # what a teacher can count on.
+    # `beyond` lines past the first that fails. Near the edge the heap need not be monotonic in
+    # a program's length (with the core compiled on the board it was not): `every` is what a
+    # teacher can count on.
     n = len(base.splitlines())
     every = longest = None
     failed = 0
     while failed <= beyond:
-        if runs(padded(base, n), core, work):
+        if runs(padded(base, n), work, stock):
             longest = n
             every = n if every == n - 1 or (every is None and not failed) else every
         else:
             failed += 1
         n += 1
     return every, longest
-
-
-def collected(text):
-    # text with "import gc" and "gc.collect()" after its last import line: the compiles'
-    # leftovers freed before the program runs, the most this core leaves a program of the kind
-    # (a trick classroom programs must not need; beside the figure, it tells the core's own cost
-    # from the heap's fragmentation).
-    lines = text.splitlines(True)
-    last = max(i for i, line in enumerate(lines) if re.match(r"(import|from)\s", line))
-    return "".join(lines[: last + 1] + ["import gc\n", "gc.collect()\n"] + lines[last + 1 :])
 
 
 def fit():
@@ -245,11 +251,11 @@ def fit():
     with tempfile.TemporaryDirectory() as work:
         for what, base, goal in kinds:
             got = []
-            for text in (base, collected(base)):
-                every, longest = lengths(text, core_for(base), work)
+            for stock in (False, True):
+                every, longest = lengths(base, work, stock)
                 got.append("every length up to %d lines runs (the longest that ran: %d)"
                            % (every, longest) if every else "none runs")  # fmt: skip
-            print("%s: %s; with a gc.collect() after its imports: %s; the goal: %d lines"
+            print("%s: %s; on Debian's firmware with the core as source: %s; the goal: %d lines"
                   % (what, got[0], got[1], goal))  # fmt: skip
 
 

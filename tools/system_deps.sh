@@ -11,6 +11,18 @@ test -e /usr/share/firmware-microbit-micropython/firmware.hex || need+=(firmware
 command -v node >/dev/null || need+=(nodejs)  # the WebAssembly port
 command -v npm >/dev/null || need+=(npm)
 command -v chromium >/dev/null || need+=(chromium)  # the browser lab's test (Playwright)
+# The micro:bit firmware of the classroom .hex files, built from Debian's source with its
+# cross-compiler (tools/microbit_fw.py): Debian's build tools for it, and 32-bit host libraries.
+command -v yotta >/dev/null || need+=(yotta)
+command -v arm-none-eabi-gcc >/dev/null || need+=(gcc-arm-none-eabi)
+for pkg in libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib; do
+    [[ "$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null)" == *"ok installed" ]] || need+=("$pkg")
+done
+command -v cmake >/dev/null || need+=(cmake)
+command -v ninja >/dev/null || need+=(ninja-build)
+command -v srec_cat >/dev/null || need+=(srecord)
+command -v patch >/dev/null || need+=(patch)
+echo 'int main(void) { return 0; }' | gcc -m32 -x c - -o /dev/null 2>/dev/null || need+=(gcc-multilib)
 ((${#need[@]})) || exit 0
 
 if [[ "${1:-}" != --check ]]; then

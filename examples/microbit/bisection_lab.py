@@ -4,8 +4,9 @@
 # the count alone says the distance only to within one tick (3 m at 50 MHz). Measuring again at
 # well-chosen clock frequencies halves that interval each time (Khan & Buttazzo, 2017).
 #
-# Needs pulse.py on the micro:bit (make microbit-hex puts it in its .hex).
-# Run it and read the table on the serial console.
+# Needs the core module pulse on the micro:bit: make microbit-hex puts it in this program's .hex
+# (precompiled, as pulse.mpy), or copy pulse.py on. Run it and read the table on the serial
+# console.
 import pulse
 
 F0_HZ = 50000000  # the first clock: 50 MHz

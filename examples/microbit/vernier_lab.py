@@ -5,8 +5,9 @@
 # little more; the difference of the two phases counts the whole half-wavelengths N, like the
 # Vernier scale of a calliper (Goncalves et al.). Noise in the phases can make N wrong.
 #
-# Needs vernier.py on the micro:bit (make microbit-hex puts it in its .hex). Run it and read
-# the table on the serial console.
+# Needs the core module vernier on the micro:bit: make microbit-hex puts it in this program's
+# .hex (precompiled, as vernier.mpy), or copy vernier.py on. Run it and read the table on the
+# serial console.
 import vernier
 
 F_HZ = 1800000000  # 1.8 GHz

@@ -20,7 +20,7 @@ for (const spec of files) {
     process.stderr.write(`hex.mjs: not NAME=PATH: ${spec}\n`);
     process.exit(2);
   }
-  board.write(spec.slice(0, eq), fs.readFileSync(spec.slice(eq + 1), "utf8"));
+  board.write(spec.slice(0, eq), new Uint8Array(fs.readFileSync(spec.slice(eq + 1))));
 }
 fs.writeFileSync(out, board.getIntelHex());
 process.stdout.write(`${out}: ${board.ls().join(" ")}; ${board.getStorageRemaining()} B of the file system free\n`);

@@ -1,0 +1,1 @@
+// py/mphal.h includes this: the compiler needs no hardware.
