@@ -457,17 +457,12 @@ class Rangefinder:
         center = 2 * r.distance_um * 1_000_000_000_000 // k + 1
         span = max(2 * r.width_um * 1_000_000_000_000 // k, 100_000)  # >= 100 ps
         sweep = jitter.Spread(center, span, f0_hz, self.pulse_port.grid, kind, per_edge=32)
-        self._measuring += 1
-        try:
-            self._sweep(sweep)
-        finally:
-            self._measuring -= 1
-            _idle(self.pulse_port)
+        self._drive(self._guarded(self.pulse_port, self._sweep(sweep)))
         return sweep.jitter_ps
 
     def _sweep(self, sweep):
         while not sweep.done:
-            readings, actual_hz = self._drive(self._read(sweep.freq_hz, self.pulse_port, 1))
+            readings, actual_hz = yield from self._read(sweep.freq_hz, self.pulse_port, 1)
             if readings is None:
                 raise TimeoutError("no echo within %d ms while measuring the jitter"
                                    % self.timeout_ms)  # fmt: skip
