@@ -4,6 +4,7 @@ writes build/bench.json. Figures that depend on the machine's speed are printed,
 """
 
 import contextlib
+import functools
 import io
 import json
 import math
@@ -173,35 +174,53 @@ def _median_run(target, n):
     return b.result, n * len(b.result.shots)
 
 
+def jitter_targets(n):
+    # n targets 0.5 .. 50 m, log-uniform (seed 5): the jitter table's, and the jitter figure's
+    # (tools/figures_pulsed.py).
+    rng = random.Random(5)
+    return [int(10 ** rng.uniform(math.log10(5e5), math.log10(5e7))) for _ in range(n)]
+
+
+def jitter_tally(ds, j_ps, kind, seed, measure):
+    # Each target of ds under j_ps of `kind` stop-time jitter (target i seeded seed + i + 1),
+    # measured by measure(target) -> (result, shots used): how many bounds and distances +- 2u
+    # hold the truth, the sum of the squared errors and the shots used, in all.
+    inb = cov = sq = used = 0
+    for i, d in enumerate(ds):
+        t = sim.Target(d, jitter_ps=j_ps, jitter=kind, seed=seed + i + 1)
+        r, n = measure(t)
+        inb += r.lo_um <= d <= r.hi_um
+        cov += abs(r.distance_um - d) <= 2 * r.u_um
+        sq += (r.distance_um - d) ** 2
+        used += n
+    return inb, cov, sq, used
+
+
+def _jitter_method(method, j_ps, kind, shots, t):
+    # One target by one of the jitter table's methods: (result, shots used).
+    if method == "plain":
+        return _median_run(t, 1)
+    if method.startswith("median"):
+        return _median_run(t, int(method.split()[-1]))
+    b = jitter.Bisection(50_000_000, 30_000, jitter_ps=j_ps, jitter=kind,
+                         shots=shots if j_ps else None)  # fmt: skip
+    while not b.done:
+        b.feed(t.count(b.freq_hz))
+    return b.result, len(b.result.shots)
+
+
 def jitter_table(targets=200, shots=200):
     # 50 MHz, sigma 30 mm, targets 0.5 .. 50 m under stop-time jitter: the plain bisection, the
     # median of n counts per frequency, and jitter.Bisection told the jitter (widened bounds,
     # then the dither over `shots`). Coverage of the bounds and of distance +- 2u, the RMS error,
     # the shots used, and the Cramer-Rao line (1.00 J and 1.25 J over sqrt(shots), as distance).
     rows = []
-    rng = random.Random(5)
-    ds = [int(10 ** rng.uniform(math.log10(5e5), math.log10(5e7))) for _ in range(targets)]
+    ds = jitter_targets(targets)
     for kind in ("uniform", "gauss"):
         for j_ps in (0, 50, 100, 300, 1000):
             for method in ("plain", "median of 5", "median of 15", "jitter.Bisection"):
-                inb = cov = 0
-                sq = used = 0
-                for i, d in enumerate(ds):
-                    t = sim.Target(d, jitter_ps=j_ps, jitter=kind, seed=1000 * j_ps + i + 1)
-                    if method == "plain":
-                        r, n = _median_run(t, 1)
-                    elif method.startswith("median"):
-                        r, n = _median_run(t, int(method.split()[-1]))
-                    else:
-                        b = jitter.Bisection(50_000_000, 30_000, jitter_ps=j_ps, jitter=kind,
-                                             shots=shots if j_ps else None)  # fmt: skip
-                        while not b.done:
-                            b.feed(t.count(b.freq_hz))
-                        r, n = b.result, len(b.result.shots)
-                    inb += r.lo_um <= d <= r.hi_um
-                    cov += abs(r.distance_um - d) <= 2 * r.u_um
-                    sq += (r.distance_um - d) ** 2
-                    used += n
+                measure = functools.partial(_jitter_method, method, j_ps, kind, shots)
+                inb, cov, sq, used = jitter_tally(ds, j_ps, kind, 1000 * j_ps, measure)
                 k = used / targets
                 cr = (1.0 if kind == "uniform" else 1.2533) * j_ps * K_UM / 1e12 / math.sqrt(k)
                 rows.append(

@@ -4,9 +4,9 @@ finite set (whole_set) and under stop-time jitter (jitter_shots). Each returns (
 header, rows).
 """
 
+import functools
 import math
 import os
-import random
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -156,28 +156,28 @@ JITTER_HEADER = ["shots", "uniform: bounds hold", "uniform: +-2u holds", "gauss:
                  "gauss: RMS mm", "gauss: Cramer-Rao mm"]  # fmt: skip
 
 
+def _measured(kind, shots, target):
+    # One target by run.measure, told the jitter: (result, shots used).
+    r = run.measure(target.count, 50 * MHZ, 30_000, jitter_ps=JITTER_PS, jitter=kind, shots=shots)
+    return r, len(r.shots)
+
+
 def jitter_shots(targets=100):
     # Beyond the papers: jitter.Bisection (run.measure told the jitter) under J = 300 ps of
     # uniform and gauss stop-time jitter, 50 MHz, sigma 30 mm, targets 0.5 .. 50 m as in make
-    # bench's jitter table, against the shot budget: how often the bounds and distance +- 2u
-    # hold the truth, the RMS error, and the Cramer-Rao line for the shots used (1.00 J and
-    # 1.25 J over sqrt(K), as a distance: docs/errata.md).
-    k_um = _bench().K_UM / 1e12  # um per ps of round trip
-    rng = random.Random(5)
-    ds = [int(10 ** rng.uniform(math.log10(5e5), math.log10(5e7))) for _ in range(targets)]
+    # bench's jitter table (its targets and its tally, target i seeded i + 1 here), against the
+    # shot budget: how often the bounds and distance +- 2u hold the truth, the RMS error, and the
+    # Cramer-Rao line for the shots used (1.00 J and 1.25 J over sqrt(K), as a distance:
+    # docs/errata.md).
+    bench = _bench()
+    k_um = bench.K_UM / 1e12  # um per ps of round trip
+    ds = bench.jitter_targets(targets)
     rows = []
     for shots in JITTER_SHOTS:
         cover, errors = [], []
         for kind, cr in (("uniform", 1.0), ("gauss", 1.2533)):
-            inb = u2 = sq = used = 0
-            for i, d in enumerate(ds):
-                t = sim.Target(d, jitter_ps=JITTER_PS, jitter=kind, seed=i + 1)
-                r = run.measure(t.count, 50 * MHZ, 30_000, jitter_ps=JITTER_PS, jitter=kind,
-                                shots=shots)  # fmt: skip
-                inb += r.lo_um <= d <= r.hi_um
-                u2 += abs(r.distance_um - d) <= 2 * r.u_um
-                sq += (r.distance_um - d) ** 2
-                used += len(r.shots)
+            measure = functools.partial(_measured, kind, shots)
+            inb, u2, sq, used = bench.jitter_tally(ds, JITTER_PS, kind, 0, measure)
             cover += [inb / targets, u2 / targets]
             rms_mm = math.sqrt(sq / targets) / 1000
             errors += [rms_mm, cr * JITTER_PS * k_um / 1000 / math.sqrt(used / targets)]
