@@ -30,7 +30,8 @@ $(RUN_VENV)/bin/micropython: requirements-test.txt
 run: $(RUN_VENV)/bin/micropython
 	MICROPYPATH=lib:boards:.frozen $(RUN_VENV)/bin/micropython examples/measure_sim.py $(ARGS)
 
-# qemu-system-arm, the micro:bit firmware, node and npm: installed when it can, or named at once
+# qemu-system-arm, the micro:bit firmware and the tools that rebuild it (tools/microbit_fw.py),
+# node, npm and chromium: installed when it can, or named at once
 system:
 	tools/system_deps.sh
 
@@ -43,7 +44,7 @@ test: system $(STAMP) lint
 microbit: $(STAMP)
 	$(PY) tools/microbit.py repl
 
-# what a teacher flashes: the firmware, the stripped core and the program as main.py
+# what a teacher flashes: the rebuilt firmware, the core precompiled and the program as main.py
 microbit-hex: $(STAMP)
 	$(PY) tools/microbit.py hex
 

@@ -77,6 +77,43 @@ def test_the_precompiled_core_gives_the_answers_of_the_source_core(tmp_path):
         assert out.splitlines() == want
 
 
+def run_on(firmware, text, tmp_path):
+    # What a program prints, from a .hex with the rebuilt firmware ("ours") or Debian's ("stock").
+    path = tmp_path / ("%s.py" % firmware)
+    path.write_text(text)
+    stock = firmware == "stock"
+    return microbit.boot(microbit.build_hex(str(path), out_dir=str(tmp_path), stock=stock))
+
+
+def test_a_programs_parse_tree_is_freed_once_it_is_compiled(tmp_path):
+    # The heap free as main.py starts, for 10 and for 60 more lines of code: on the stock
+    # firmware each line also keeps its share of the parse tree (firmware.patch, fix 2).
+    per_line = {}
+    for firmware in ("ours", "stock"):
+        free = []
+        for extra in (10, 60):
+            text = "import gc\ngc.collect()\nprint(gc.mem_free())\n"
+            text += "".join("print('note', %d)\n" % i for i in range(extra))
+            free.append(int(run_on(firmware, text, tmp_path).split()[0]))
+        per_line[firmware] = (free[0] - free[1]) / 50
+    print("heap per line of code: %(ours).1f B, on the stock firmware %(stock).1f B" % per_line)
+    assert per_line["ours"] < 20 and per_line["stock"] > 25
+
+
+def test_a_big_int_result_that_fits_is_a_small_int(tmp_path):
+    # Small ints are not heap objects: `is` tells them (fix 3). The value is the same anyway.
+    text = "x = 2**40 // 2**20\nprint(x, x is 1 << 20)\n"
+    assert run_on("ours", text, tmp_path) == "1048576 True\n"
+    assert run_on("stock", text, tmp_path) == "1048576 False\n"
+
+
+def test_the_core_interns_no_string_in_the_heap(tmp_path):
+    # Its names and strings are in the firmware's table, in flash.
+    text = "import micropython\nimport pulse\nimport vernier\nmicropython.qstr_info()\n"
+    assert "n_qstr=0," in run_on("ours", text, tmp_path)
+    assert "n_qstr=0," not in run_on("stock", text, tmp_path)
+
+
 def test_the_firmware_interns_the_core_names_and_strings():
     # In flash, not in the heap: every name and string constant of the stripped core.
     qstrs = microbit_fw.core_qstrs(microbit_fw.stripped_core())

@@ -344,15 +344,16 @@ def microbit(command):
 
 
 def microbit_heap():
-    # The heap free after a soft reset and after importing the core; {} without the emulator.
+    # The heap free after a soft reset and after importing the core, at the REPL of Debian's
+    # firmware and from the .hex a teacher flashes; {} without the emulator.
     lines = microbit("mem") or []
     return {line.split(": ")[0]: int(line.split(": ")[1].split()[0])
             for line in lines if ": " in line}  # fmt: skip
 
 
 def microbit_fit():
-    # The longest classroom programs that still run beside the core, as shipped and as one
-    # import-free module; [] without the emulator.
+    # How long classroom programs may grow beside the core, from the .hex a teacher flashes and
+    # on Debian's firmware with the core as source; [] without the emulator.
     return microbit("fit") or []
 
 

@@ -8,10 +8,12 @@ names (the micro:bit has no directories).
     python tools/microbit.py hex [PROGRAM.py]...
                                            one ready .hex per classroom program (default: those
                                            of examples/microbit/) in build/microbit/: the
-                                           firmware, the stripped core and the program as main.py
-    python tools/microbit.py fit           the longest classroom programs that still run beside
-                                           the core, a line at a time, and with a collection
-                                           after the imports
+                                           firmware of tools/microbit_fw.py, the core modules
+                                           the program imports, precompiled, and the program as
+                                           main.py
+    python tools/microbit.py fit           how long classroom programs may grow beside the core,
+                                           a line at a time, from such a .hex and on Debian's
+                                           firmware with the core as source
 
 `Microbit` is what host_tests/test_microbit.py uses: it starts QEMU with the serial port on a
 pty, talks to MicroPython's raw REPL through pyserial, uploads files in chunks of about 200 bytes
@@ -21,8 +23,8 @@ paced, code goes as a string that the board checks before it runs it, values com
 checksum, call() arguments are echoed, files are read back, and whatever fails a check is
 retried (after re-entering the raw REPL). An exception on the board is a BoardError.
 
-Needs the Debian packages qemu-system-arm and firmware-microbit-micropython (make test installs
-them).
+Needs the Debian packages qemu-system-arm and firmware-microbit-micropython, and for the .hex
+files those of tools/microbit_fw.py (make test installs them).
 """
 
 import atexit
@@ -224,16 +226,16 @@ def padded(base, lines):
     return base + "".join("print('note', %d)\n" % i for i in range(lines - len(base.splitlines())))
 
 
-def lengths(base, work, stock=False, beyond=8):
+def lengths(base, work, stock=False, beyond=8, cap=None):
     # (every, longest) for base + plain lines ("print('note', k)"): every length up to `every`
     # runs (None if base fails), and `longest` is the longest that runs of those tried, up to
-    # `beyond` lines past the first that fails. Near the edge the heap need not be monotonic in
-    # a program's length (with the core compiled on the board it was not): `every` is what a
-    # teacher can count on.
+    # `beyond` lines past the first that fails, or up to `cap` lines. Near the edge the heap need
+    # not be monotonic in a program's length (with the core compiled on the board it was not):
+    # `every` is what a teacher can count on.
     n = len(base.splitlines())
     every = longest = None
     failed = 0
-    while failed <= beyond:
+    while failed <= beyond and (cap is None or n <= cap):
         if runs(padded(base, n), work, stock):
             longest = n
             every = n if every == n - 1 or (every is None and not failed) else every
@@ -252,11 +254,41 @@ def fit():
         for what, base, goal in kinds:
             got = []
             for stock in (False, True):
-                every, longest = lengths(base, work, stock)
-                got.append("every length up to %d lines runs (the longest that ran: %d)"
-                           % (every, longest) if every else "none runs")  # fmt: skip
+                # Up to twice the goal: make bench runs this, one boot per length.
+                every, longest = lengths(base, work, stock, cap=2 * goal)
+                if every == 2 * goal:
+                    got.append("every length up to %d lines runs (as far as tried)" % every)
+                elif every:
+                    got.append("every length up to %d lines runs (the longest that ran: %d)"
+                               % (every, longest))  # fmt: skip
+                else:
+                    got.append("none runs")
             print("%s: %s; on Debian's firmware with the core as source: %s; the goal: %d lines"
                   % (what, got[0], got[1], goal))  # fmt: skip
+
+
+HEAP_PROGRAM = """import gc
+gc.collect()
+print(gc.mem_free())
+import pulse
+gc.collect()
+print(gc.mem_free())
+import vernier
+gc.collect()
+print(gc.mem_free())
+"""
+
+
+def hex_heap():
+    # The heap free in main.py from a .hex of build_hex: as it starts, then after each import.
+    with tempfile.TemporaryDirectory() as work:
+        path = os.path.join(work, "heap.py")
+        with open(path, "w") as f:
+            f.write(HEAP_PROGRAM)
+        free = boot(build_hex(path, out_dir=work)).split()
+    return ["from the .hex, the core precompiled, free as main.py starts: %s B" % free[0],
+            "from the .hex, free after import pulse: %s B" % free[1],
+            "from the .hex, free after import pulse, vernier: %s B" % free[2]]  # fmt: skip
 
 
 def checksum(text):
@@ -609,7 +641,8 @@ def main(argv):
                 sys.stdout.write(mb.run(" ".join(argv[2:])))
             elif argv[1] == "mem":
                 mb.run("import gc")
-                print("free after a soft reset: %d B" % mb.mem_free())
+                print("on Debian's firmware at the REPL, the core as source, free after a soft"
+                      " reset: %d B" % mb.mem_free())  # fmt: skip
                 taught = [name[:-3] for name in CORE]
                 for name in taught:
                     mb.soft_reset()
@@ -619,6 +652,8 @@ def main(argv):
                 for name in taught:
                     mb.load(name)
                 print("free after import %s: %d B" % (", ".join(taught), mb.mem_free()))
+                for line in hex_heap():
+                    print(line)
             else:
                 mb.port.write(b"\x02")  # back to the friendly REPL
                 mb.port.close()
