@@ -147,15 +147,20 @@ def build_hex(program, out_dir=HEX_DIR, stock=False):
     return out
 
 
+def qemu_command(qemu, hex_path, serial):
+    # The emulated micro:bit V1 running hex_path, its serial port on `serial` ("stdio", "pty").
+    exe = shutil.which(qemu)
+    if exe is None:
+        raise BoardError("micro:bit emulator: no %s command; %s" % (qemu, APT_HINT))
+    return [exe, "-M", "microbit", "-device", "loader,file=" + hex_path,
+            "-nographic", "-serial", serial, "-monitor", "none"]  # fmt: skip
+
+
 def boot(hex_path, timeout=60, qemu=QEMU, then=None):
     # What a .hex prints on the serial port from power-on until MicroPython's prompt (main.py
     # done) or an error: the board as a teacher flashes it. then: lines typed at that prompt
     # afterwards (the heap main.py left, say); returns (main.py's output, what the last printed).
-    exe = shutil.which(qemu)
-    if exe is None:
-        raise BoardError("micro:bit emulator: no %s command; %s" % (qemu, APT_HINT))
-    cmd = [exe, "-M", "microbit", "-device", "loader,file=" + hex_path]
-    cmd += ["-nographic", "-serial", "stdio", "-monitor", "none"]
+    cmd = qemu_command(qemu, hex_path, "stdio")
     with tempfile.TemporaryFile() as log:
         proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=log, stderr=subprocess.STDOUT)
 
@@ -334,14 +339,10 @@ class Microbit:
     # --- the emulator -------------------------------------------------------------------------
 
     def start(self):
-        exe = shutil.which(self.qemu)
-        if exe is None:
-            raise BoardError("micro:bit emulator: no %s command; %s" % (self.qemu, APT_HINT))
+        cmd = qemu_command(self.qemu, self.firmware, "pty")
         if not os.path.exists(self.firmware):
             raise BoardError("micro:bit emulator: no firmware %s; %s" % (self.firmware, APT_HINT))
         self._log = tempfile.NamedTemporaryFile(prefix="microbit-qemu-", suffix=".log")
-        cmd = [exe, "-M", "microbit", "-device", "loader,file=" + self.firmware]
-        cmd += ["-nographic", "-serial", "pty", "-monitor", "none"]
         self.proc = subprocess.Popen(
             cmd,
             stdin=subprocess.DEVNULL,
