@@ -20,7 +20,7 @@ import microbit_fw  # noqa: E402
 
 PROGRAMS = sorted(glob.glob(os.path.join(ROOT, "examples", "microbit", "*.py")))
 # The heap a program leaves when it ends, typed at the prompt afterwards, as measured when the
-# budget was written: the Vernier lab 7376 B. The bisection and two-methods labs leave the
+# budget was written: the Vernier lab 7664 B. The bisection and two-methods labs leave the
 # prompt's parser no block large enough to take a line ("MemoryError: parser could not allocate
 # enough memory"; Ctrl-D, a soft reset, frees the heap), so theirs is measured by their running
 # at all, and by the budget test below.
@@ -102,9 +102,9 @@ def test_a_programs_parse_tree_is_freed_once_it_is_compiled(tmp_path):
 
 def test_a_big_int_result_that_fits_is_a_small_int(tmp_path):
     # Small ints are not heap objects: `is` tells them (fix 3). The value is the same anyway.
-    text = "x = 2**40 // 2**20\nprint(x, x is 1 << 20)\n"
-    assert run_on("ours", text, tmp_path) == "1048576 True\n"
-    assert run_on("stock", text, tmp_path) == "1048576 False\n"
+    text = "x = 2**40 // 2**20\nprint(x, x is 1 << 20, -(2**40 // 2**10) is -(1 << 30))\n"
+    assert run_on("ours", text, tmp_path) == "1048576 True True\n"
+    assert run_on("stock", text, tmp_path) == "1048576 False False\n"
 
 
 def test_the_core_interns_no_string_in_the_heap(tmp_path):
@@ -114,8 +114,10 @@ def test_the_core_interns_no_string_in_the_heap(tmp_path):
     assert "n_qstr=0," not in run_on("stock", text, tmp_path)
 
 
-def test_the_firmware_interns_the_core_names_and_strings():
-    # In flash, not in the heap: every name and string constant of the stripped core.
+def test_the_qstrs_for_the_firmware_are_the_core_names_and_strings():
+    # What tools/microbit_fw.py compiles into the firmware's table (in flash): every name and
+    # string constant of the stripped core (test_the_core_interns_no_string_in_the_heap: on the
+    # board).
     qstrs = microbit_fw.core_qstrs(microbit_fw.stripped_core())
     for q in ("pulse.py", "vernier", "Bisection", "freq_hz", "u_phase_mdeg", "ambiguous"):
         assert q in qstrs
@@ -174,7 +176,7 @@ def test_make_microbit_hex_builds_one_hex_per_program():
 # The budgets, on the emulated board, from the .hex a teacher flashes: a 60-line program that
 # imports pulse (the bisection lab grown by plain lines) and a 30-line one that imports both
 # core modules run, each ending with three lines that print the heap it leaves. `python
-# tools/microbit.py fit` finds every length up to 107 and 83 lines running (docs/boards.md).
+# tools/microbit.py fit` finds every length running up to twice each goal (docs/benchmarks.md).
 HEAP_REPORT = "import gc\ngc.collect()\nprint('heap left', gc.mem_free())\n"
 
 

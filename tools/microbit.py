@@ -212,18 +212,24 @@ print(s.result.distance_um, r.distance_um)
 
 def runs(text, work, stock=False):
     # Whether the program runs to its end on the emulated board, from its .hex (build_hex): a
-    # MemoryError is a no, and so is a board that never gets back to its prompt (out of heap,
-    # the collector runs at every allocation).
+    # MemoryError is a no, and so is a board that never gets back to its prompt and prints no
+    # error (out of heap, the collector runs at every allocation); any other error is raised.
     path = os.path.join(work, "fit.py")
     with open(path, "w") as f:
         f.write(text)
     try:
         out = boot(build_hex(path, out_dir=work, stock=stock), timeout=30)
-        return re.search(r"^\w+Error\b", out, re.M) is None
     except BoardError as e:
-        if "MemoryError" in str(e) or "no prompt within" in str(e):
+        said = str(e)
+        hung = "no prompt within" in said and not re.search(r"^\w+Error\b", said, re.M)
+        if "MemoryError" in said or hung:
             return False
         raise
+    if "MemoryError" in out:
+        return False
+    if re.search(r"^\w+Error\b", out, re.M):
+        raise BoardError("micro:bit: %s failed:\n%s" % (path, out))
+    return True
 
 
 def padded(base, lines):

@@ -3,10 +3,10 @@
     python tools/microbit_fw.py        build both (once) and print where they are
 
 Debian's firmware-microbit-micropython 1.0.1 (MicroPython 1.9.2), built from Debian's own source
-with one change, microbit_fw/firmware.patch: it imports precompiled modules (NAME.mpy). A module
-compiled on the board needs its whole parse tree in the 10 KB heap at once, in one block that
-grows by moving, beside everything already imported: two core modules and a 30-line program did
-not fit (docs/boards.md). A .mpy needs only the bytecode it keeps.
+with the three heap fixes of microbit_fw/firmware.patch: it imports precompiled modules
+(NAME.mpy), frees a program's parse tree once it is compiled, and returns big-int results that
+fit as small ints. On the stock firmware two core modules and a 30-line program did not fit
+(docs/boards.md).
 
 The cross-compiler, microbit_fw/mpy_cross/, is the same source's compiler with the board's options,
 built for the host in 32 bits. Both carry, in their table of interned strings (qstrs, in flash),
@@ -18,6 +18,7 @@ tools/system_deps.sh).
 """
 
 import ast
+import fcntl
 import hashlib
 import importlib.util
 import io
@@ -55,7 +56,7 @@ SOURCES = (  # firmware-microbit-micropython_1.0.1-4.dsc
 # Debian's Build-Depends for the firmware (not its documentation), and 32-bit host libraries.
 SYSTEM_PACKAGES = ("yotta", "cmake", "ninja-build", "srecord", "gcc-arm-none-eabi",
                    "libnewlib-arm-none-eabi", "libstdc++-arm-none-eabi-newlib",
-                   "gcc-multilib")  # fmt: skip
+                   "gcc-multilib", "make", "patch")  # fmt: skip
 
 
 class BuildError(Exception):
@@ -103,8 +104,11 @@ def _add_qstrs(fw, qstrs):
 
 
 def _recipe():
-    # What the build depends on: the pinned sources, our files and the core. A change rebuilds.
+    # What the build depends on: the pinned sources, this file, our files and the core. A change
+    # rebuilds.
     h = hashlib.sha256(repr((SOURCES, sorted(stripped_core().items()))).encode())
+    with open(__file__, "rb") as f:
+        h.update(f.read())
     for top, _, files in sorted(os.walk(OURS)):
         for name in sorted(files):
             with open(os.path.join(top, name), "rb") as f:
@@ -113,7 +117,10 @@ def _recipe():
 
 
 def _run(cmd, cwd, env=None):
-    p = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
+    try:
+        p = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
+    except OSError as e:
+        raise BuildError("%s: %s" % (cmd[0], e)) from None
     if p.returncode != 0:
         raise BuildError("%s failed in %s:\n%s%s" % (" ".join(cmd), cwd, p.stdout[-3000:],
                                                     p.stderr[-3000:]))  # fmt: skip
@@ -125,9 +132,12 @@ def _fetch(downloads):
     for name, sha256 in SOURCES:
         path = os.path.join(downloads, name)
         if not os.path.exists(path):
-            with urllib.request.urlopen(POOL + name, timeout=120) as r:
-                with open(path + ".part", "wb") as f:
-                    shutil.copyfileobj(r, f)
+            try:
+                with urllib.request.urlopen(POOL + name, timeout=120) as r:
+                    with open(path + ".part", "wb") as f:
+                        shutil.copyfileobj(r, f)
+            except OSError as e:
+                raise BuildError("micro:bit firmware source: %s%s: %s" % (POOL, name, e)) from None
             os.replace(path + ".part", path)
         with open(path, "rb") as f:
             got = hashlib.sha256(f.read()).hexdigest()
@@ -137,8 +147,8 @@ def _fetch(downloads):
 
 
 def _missing_tools():
-    need = [t for t in ("yotta", "arm-none-eabi-gcc", "cmake", "ninja", "srec_cat", "gcc", "patch")
-            if shutil.which(t) is None]  # fmt: skip
+    need = [t for t in ("yotta", "arm-none-eabi-gcc", "cmake", "ninja", "srec_cat", "gcc", "patch",
+                        "make") if shutil.which(t) is None]  # fmt: skip
     if not need:
         with tempfile.TemporaryDirectory() as tmp:
             c = os.path.join(tmp, "t.c")
@@ -152,29 +162,51 @@ def _missing_tools():
 
 def ensure():
     # (firmware .hex, cross-compiler): built unless build/microbit-fw/ has them for this recipe.
+    # One build at a time (a lock); both outputs replace the old ones only once both are built,
+    # and the recipe is written last.
+    os.makedirs(OUT, exist_ok=True)
     stamp = os.path.join(OUT, "recipe")
     recipe = _recipe()
-    if os.path.exists(stamp) and os.path.exists(FIRMWARE) and os.path.exists(MPY_CROSS):
-        with open(stamp) as f:
-            if f.read() == recipe:
-                return FIRMWARE, MPY_CROSS
-    need = _missing_tools()
-    if need:
-        raise BuildError("micro:bit firmware: missing %s; apt-get install %s"
-                         " (tools/system_deps.sh)"
-                         % (", ".join(need), " ".join(SYSTEM_PACKAGES)))  # fmt: skip
+    with open(os.path.join(OUT, "lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if os.path.exists(stamp) and os.path.exists(FIRMWARE) and os.path.exists(MPY_CROSS):
+            with open(stamp) as f:
+                if f.read() == recipe:
+                    return FIRMWARE, MPY_CROSS
+        need = _missing_tools()
+        if need:
+            raise BuildError("micro:bit firmware: missing %s; apt-get install %s"
+                             " (tools/system_deps.sh)"
+                             % (", ".join(need), " ".join(SYSTEM_PACKAGES)))  # fmt: skip
+        if os.path.exists(stamp):
+            os.remove(stamp)
+        _fetch(os.path.join(ROOT, "build", "downloads"))
+        work = tempfile.mkdtemp(prefix="build-", dir=OUT)
+        try:
+            firmware, cross = _build(work)
+            os.replace(firmware, FIRMWARE)
+            os.replace(cross, MPY_CROSS)
+        finally:
+            shutil.rmtree(work)
+        with open(stamp, "w") as f:
+            f.write(recipe)
+    return FIRMWARE, MPY_CROSS
+
+
+def _build(work):
+    # The source unpacked and patched in work/, then built: (firmware .hex, cross-compiler).
     downloads = os.path.join(ROOT, "build", "downloads")
-    _fetch(downloads)
-    src = os.path.join(OUT, "src")
-    shutil.rmtree(src, ignore_errors=True)
-    os.makedirs(src)
     for name, _ in SOURCES:
         with tarfile.open(os.path.join(downloads, name)) as t:
-            t.extractall(os.path.join(src, "x" if name.endswith(".orig.tar.xz") else ""))
-    os.rename(os.path.join(src, "x", "micropython-1.0.1"), os.path.join(src, "fw"))
-    fw = os.path.join(src, "fw")
+            into = os.path.join(work, "x" if name.endswith(".orig.tar.xz") else "")
+            if hasattr(tarfile, "data_filter"):
+                t.extractall(into, filter="data")
+            else:
+                t.extractall(into)  # a Python without the filter; the inputs are pinned
+    fw = os.path.join(work, "fw")
+    os.rename(os.path.join(work, "x", "micropython-1.0.1"), fw)
     for part in ("yotta_modules", "yotta_targets", "debian"):
-        os.rename(os.path.join(src, part), os.path.join(fw, part))
+        os.rename(os.path.join(work, part), os.path.join(fw, part))
     with open(os.path.join(fw, "debian", "patches", "series")) as f:
         series = [line.split()[0] for line in f if line.strip() and not line.startswith("#")]
     for name in series:
@@ -187,14 +219,11 @@ def ensure():
     other_arch = ("nlrthumb.c", "nlrx64.c", "nlrx86.c", "nlrxtensa.c")  # setjmp on the host
     sources = sorted(os.path.join(py, n) for n in os.listdir(py)
                      if n.endswith(".c") and n not in other_arch)  # fmt: skip
-    cross = os.path.join(OURS, "mpy_cross")
-    _run(["gcc", "-m32", "-Os", "-w", "-std=gnu99", "-I", cross, "-I", os.path.join(fw, "inc"),
-          "-o", MPY_CROSS, os.path.join(cross, "main.c")] + sources + ["-lm"], OUT)  # fmt: skip
-    shutil.copyfile(os.path.join(fw, "build", "firmware.hex"), FIRMWARE)
-    shutil.rmtree(src)
-    with open(stamp, "w") as f:
-        f.write(recipe)
-    return FIRMWARE, MPY_CROSS
+    mpy_cross = os.path.join(OURS, "mpy_cross")
+    cross = os.path.join(work, "mpy-cross-microbit")
+    _run(["gcc", "-m32", "-Os", "-w", "-std=gnu99", "-I", mpy_cross, "-I", os.path.join(fw, "inc"),
+          "-o", cross, os.path.join(mpy_cross, "main.c")] + sources + ["-lm"], work)  # fmt: skip
+    return os.path.join(fw, "build", "firmware.hex"), cross
 
 
 def compile_mpy(text, name):
