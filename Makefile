@@ -40,7 +40,7 @@ test: system $(STAMP) lint
 	$(PY) -m pytest -q
 	$(PY) tools/sizes.py
 
-# the emulated micro:bit's REPL with the stripped core modules on it (Ctrl-] quits)
+# the emulated micro:bit's REPL: the classroom .hex's firmware, the core precompiled (Ctrl-] quits)
 microbit: $(STAMP)
 	$(PY) tools/microbit.py repl
 

@@ -77,6 +77,22 @@ def test_the_precompiled_core_gives_the_answers_of_the_source_core(tmp_path):
         assert out.splitlines() == want
 
 
+def test_the_repl_board_has_the_core_precompiled_and_more_heap(tmp_path):
+    # `make microbit`: the classroom firmware with both core modules in its file system, at the
+    # prompt (the raw REPL here). The heap left with both imported, beside the stock board's
+    # (test_microbit.py holds that at 3 KB; 4288 B when measured).
+    with microbit.Microbit(firmware=microbit.repl_hex(str(tmp_path))) as mb:
+        mb.run("import gc")
+        mb.load("pulse")
+        mb.load("vernier")
+        free = mb.mem_free()
+        mb.run(BISECT)
+        got = [mb.call("B", *case[1:4]) for case in BISECTIONS[:3]]
+    print("the REPL's board: %d B free with both core modules imported" % free)
+    assert free >= 5 * 1024
+    assert got == [run_case(case)[1] for case in BISECTIONS[:3]]
+
+
 def run_on(firmware, text, tmp_path):
     # What a program prints, from a .hex with the rebuilt firmware ("ours") or Debian's ("stock").
     path = tmp_path / ("%s.py" % firmware)

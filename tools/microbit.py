@@ -2,8 +2,10 @@
 stripped core modules on it: lib/rangefinder/pulse.py and vernier.py, as flat files of those
 names (the micro:bit has no directories).
 
-    python tools/microbit.py repl          start the board, put the core on it, open its REPL
-    python tools/microbit.py exec CODE     the same, then run CODE there and print what it prints
+    python tools/microbit.py repl          start the board of the classroom .hex files (the
+                                           rebuilt firmware, the core precompiled), open its REPL
+    python tools/microbit.py exec CODE     start Debian's firmware, put the stripped core on it,
+                                           run CODE there and print what it prints
     python tools/microbit.py mem           heap free after a soft reset and after each import
     python tools/microbit.py hex [PROGRAM.py]...
                                            one ready .hex per classroom program (default: those
@@ -105,12 +107,12 @@ def precompiled(core):
         raise BoardError(str(e)) from None
 
 
-def build_hex(program, out_dir=HEX_DIR, stock=False):
+def build_hex(program, out_dir=HEX_DIR, stock=False, everything=False):
     # program.py -> out_dir/program.hex: the firmware with the program as main.py and the core
-    # modules it imports, by @microbit/microbit-fs (npm ci in tools/microbit_hex/ the first time).
-    # As a teacher gets it: tools/microbit_fw.py's firmware with the core precompiled (.mpy);
-    # stock=True: Debian's firmware with the stripped core as source (.py), what `ufs put` of the
-    # .py files gives a stock board.
+    # modules it imports (every one: everything=True), by @microbit/microbit-fs (npm ci in
+    # tools/microbit_hex/ the first time). As a teacher gets it: tools/microbit_fw.py's firmware
+    # with the core precompiled (.mpy); stock=True: Debian's firmware with the stripped core as
+    # source (.py), what `ufs put` of the .py files gives a stock board.
     node, npm = shutil.which("node"), shutil.which("npm")
     if node is None or npm is None:
         raise BoardError("micro:bit .hex: needs node and npm (apt-get install nodejs npm)")
@@ -123,7 +125,7 @@ def build_hex(program, out_dir=HEX_DIR, stock=False):
     with open(program) as f:
         text = f.read()
     name = os.path.splitext(os.path.basename(program))[0]
-    core = core_for(text)
+    core = stripped_core() if everything else core_for(text)
     if stock:
         firmware = FIRMWARE
         files = {flat: flat_text.encode() for flat, flat_text in core.items()}
@@ -288,6 +290,16 @@ import vernier
 gc.collect()
 print(gc.mem_free())
 """
+
+
+def repl_hex(out_dir=HEX_DIR):
+    # The .hex `repl` boots: the rebuilt firmware and the whole core, precompiled, with a main.py
+    # that imports nothing, so that the prompt starts with the whole heap.
+    path = os.path.join(out_dir, "repl.py")
+    os.makedirs(out_dir, exist_ok=True)
+    with open(path, "w") as f:
+        f.write("# The REPL's micro:bit: type import pulse, import vernier at the prompt.\n")
+    return build_hex(path, out_dir=out_dir, everything=True)
 
 
 def hex_heap():
@@ -642,8 +654,13 @@ def main(argv):
     # A SIGTERM (make interrupted, a CI timeout) still stops QEMU, through the with block.
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     try:
-        with Microbit() as mb:
-            mb.put_core()
+        if argv[1] == "repl":
+            board = Microbit(firmware=repl_hex())  # the core is in its file system already
+        else:
+            board = Microbit()
+        with board as mb:
+            if argv[1] != "repl":
+                mb.put_core()
             if argv[1] == "exec":
                 sys.stdout.write(mb.run(" ".join(argv[2:])))
             elif argv[1] == "mem":
@@ -666,9 +683,10 @@ def main(argv):
                 mb.port.close()
                 mb.port = None
                 print(
-                    "micro:bit (QEMU pid %d) on %s, with %s: `import pulse`, `import vernier`"
-                    " (import gc; gc.mem_free() shows the heap left). Ctrl-] quits."
-                    % (mb.proc.pid, mb.pty, " and ".join(CORE))
+                    "micro:bit (QEMU pid %d) on %s, the classroom .hex's firmware with %s"
+                    " precompiled: `import pulse`, `import vernier` (import gc; gc.mem_free()"
+                    " shows the heap left). Ctrl-] quits."
+                    % (mb.proc.pid, mb.pty, " and ".join(name[:-3] + ".mpy" for name in CORE))
                 )
                 mpremote = os.path.join(os.path.dirname(sys.executable), "mpremote")
                 subprocess.call([mpremote, "connect", mb.pty, "repl"])
