@@ -50,3 +50,14 @@ def test_near_alone_falls_short_on_the_rp2040_pll():
     # What the whole-set search mends: near() around the aim misses splits other clocks make.
     row = {r["set"]: r for r in sets()}["rp2040 pll /2"]
     assert row["near_ratio_p90"] > 2
+
+
+def test_the_dither_on_the_pico_pio_set_goes_on_where_an_edge_lies_near_its_bounds():
+    # Where no clock edge of the set lies within W + J of the dither's estimate, it takes the one
+    # nearest within J of its bounds, where the truth may be: it does not stop short (it did for
+    # 32 % of targets at +-50 ps, 6 % though the oracle had an edge within J of the truth), and
+    # where such an edge exists its error is the smaller.
+    for row in bench.dither_on_a_set():
+        assert row["stopped_short"] == 0, row
+        assert row["rms_edge_um"] < row["rms_no_edge_um"], row
+        assert row["u2_cover"] >= 0.95, row

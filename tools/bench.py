@@ -260,15 +260,16 @@ def dither_on_a_set(targets=200):
     # The dither on the Pico PIO board's finite set (RP2040), against an exact oracle: for how
     # many targets has the set any clock edge (any frequency, any count) within J of the true
     # stop time, where a dithered shot can tell anything at all; beside it, how often the dither
-    # stopped short (fewer than 150 of its 200 shots dithered), and how often it did so although
-    # such an edge existed: that part is the search's, not the set's.
+    # stopped short (fewer than 150 of its 200 shots dithered), and the RMS error with and
+    # without such an edge, and how often distance +- 2u holds the truth.
     from fractions import Fraction
 
     grid = board_sets()["rf_pico_pio"]
     rows = []
     for j_ps in (50, 300):
         rng = random.Random(j_ps)
-        has = short = short_though = 0
+        has = short = covered = 0
+        sq = {True: [], False: []}  # squared errors, by whether an edge within J exists
         for i in range(targets):
             d = int(10 ** rng.uniform(math.log10(3e6), math.log10(5e7)))
             t_s = Fraction(2 * d, 1000 * pulse.SPEED_MM_S)
@@ -278,13 +279,15 @@ def dither_on_a_set(targets=200):
             b = jitter.Bisection(F0, 30_000, grid=grid, jitter_ps=j_ps, shots=200)
             while not b.done:
                 b.feed(target.count(b.freq_hz))
-            stopped = b.result.dithered < 150
+            r = b.result
             has += near
-            short += stopped
-            short_though += near and stopped
+            short += r.dithered < 150
+            covered += abs(r.distance_um - d) <= 2 * r.u_um
+            sq[near].append((r.distance_um - d) ** 2)
+        rms = {k: math.sqrt(sum(v) / len(v)) if v else None for k, v in sq.items()}
         rows.append({"jitter_ps": j_ps, "targets": targets, "edge_within_j": has / targets,
-                     "stopped_short": short / targets,
-                     "short_though_an_edge": short_though / targets})  # fmt: skip
+                     "stopped_short": short / targets, "rms_edge_um": rms[True],
+                     "rms_no_edge_um": rms[False], "u2_cover": covered / targets})  # fmt: skip
     return rows
 
 
@@ -461,18 +464,20 @@ def report(out):
             100 * r["u2_cover"], r["rms_um"] / 1000, r["shots"],
             "%.2f mm" % (r["cramer_rao_um"] / 1000) if r["jitter_ps"] else "-"))  # fmt: skip
     print(
-        "\nThe dither on the Pico PIO board's set (RP2040), uniform jitter, 3 .. 50 m: the exact"
-        " oracle (the set has some clock edge within J of the true stop time) beside how often"
-        " the dither stopped short of its 200 shots, and how often it did although such an edge"
-        " existed (the search's share, not the set's):"
+        "\nThe dither on the Pico PIO board's set (RP2040), uniform jitter, 3 .. 50 m, 200 shots:"
+        " the exact oracle (the set has some clock edge within J of the true stop time) beside"
+        " how often the dither stopped short of its shots, its RMS error where such an edge"
+        " exists and where none does, and how often distance +- 2u holds the truth:"
     )
     print("| jitter | targets | an edge within J (oracle) | dither stopped short |"
-          " short though an edge existed |")  # fmt: skip
-    print("|---:|---:|---:|---:|---:|")
+          " RMS, an edge within J | RMS, none | +-2u holds |")  # fmt: skip
+    print("|---:|---:|---:|---:|---:|---:|---:|")
     for r in out.get("dither_set", []):
-        print("| +-%d ps | %d | %.0f %% | %.0f %% | %.0f %% |" % (
+        print("| +-%d ps | %d | %.0f %% | %.0f %% | %s | %s | %.1f %% |" % (
             r["jitter_ps"], r["targets"], 100 * r["edge_within_j"], 100 * r["stopped_short"],
-            100 * r["short_though_an_edge"]))  # fmt: skip
+            "-" if r["rms_edge_um"] is None else "%.2f mm" % (r["rms_edge_um"] / 1000),
+            "-" if r["rms_no_edge_um"] is None else "%.2f mm" % (r["rms_no_edge_um"] / 1000),
+            100 * r["u2_cover"]))  # fmt: skip
     print(
         "\nThree or more frequencies, joint integers by maximum likelihood (resolve_many), on"
         " noisy phases (sim.Target), targets from 0 to the range: gross errors (beyond half the"
