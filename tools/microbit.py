@@ -97,16 +97,6 @@ def on_cpython(program):
     return p.stdout
 
 
-def precompiled(core):
-    # {flat name: stripped source} -> {NAME.mpy: bytes}: the core modules compiled for the
-    # firmware the classroom .hex files carry (tools/microbit_fw.py), which imports them without
-    # compiling them in its heap.
-    try:
-        return {n[:-3] + ".mpy": microbit_fw.compile_mpy(text, n) for n, text in core.items()}
-    except microbit_fw.BuildError as e:
-        raise BoardError(str(e)) from None
-
-
 def build_hex(program, out_dir=HEX_DIR, stock=False, everything=False):
     # program.py -> out_dir/program.hex: the firmware with the program as main.py and the core
     # modules it imports (every one: everything=True), by @microbit/microbit-fs (npm ci in
@@ -131,10 +121,9 @@ def build_hex(program, out_dir=HEX_DIR, stock=False, everything=False):
         files = {flat: flat_text.encode() for flat, flat_text in core.items()}
     else:
         try:
-            firmware = microbit_fw.ensure()[0]
+            firmware, files = microbit_fw.precompiled(core)  # imported without a compile
         except microbit_fw.BuildError as e:
             raise BoardError(str(e)) from None
-        files = precompiled(core)
     specs = ["main.py=" + os.path.abspath(program)]
     for flat, data in files.items():
         path = os.path.join(out_dir, flat)

@@ -226,9 +226,24 @@ def _build(work):
     return os.path.join(fw, "build", "firmware.hex"), cross
 
 
-def compile_mpy(text, name):
+_compiled = {}  # (cross-compiler, its mtime, name, source) -> .mpy: `fit` builds ~200 .hex files
+
+
+def precompiled(core):
+    # (firmware .hex, {NAME.mpy: bytes}): the firmware ensure() builds, and each module of
+    # {flat name: stripped source} compiled for it, each source once per build.
+    firmware, cross = ensure()
+    files = {}
+    for name, text in core.items():
+        key = (cross, os.path.getmtime(cross), name, text)
+        if key not in _compiled:
+            _compiled[key] = _compile(cross, text, name)
+        files[name[:-3] + ".mpy"] = _compiled[key]
+    return firmware, files
+
+
+def _compile(cross, text, name):
     # The .mpy bytes of module source `text`, named `name` (its flat file name on the board).
-    _, cross = ensure()
     with tempfile.TemporaryDirectory() as tmp:
         src, out = os.path.join(tmp, "m.py"), os.path.join(tmp, "m.mpy")
         with open(src, "w") as f:

@@ -203,13 +203,12 @@ class Bisection(grids.Bisection):
         self._aim()
 
     def _aim(self):
-        # The edge nearest the estimate within the jitter's reach of it; else, as the truth may
-        # lie anywhere within the bounds, the nearest within the jitter's reach of the bounds.
-        t, f0 = self.estimate_fs, self.shots[0][0]
-        edge = edge_near(t, f0, self.grid, self.widen_fs + self.j_fs)
-        if edge is None:
-            lo, hi = self._bounds_fs()
-            edge = edge_near(t, f0, self.grid, max(t - lo, hi - t) + self.j_fs)
+        # The edge nearest the estimate within the jitter's reach of it or of the bounds, where
+        # the truth may lie.
+        t = self.estimate_fs
+        lo, hi = self._bounds_fs()
+        reach = max(self.widen_fs, t - lo, hi - t) + self.j_fs
+        edge = edge_near(t, self.shots[0][0], self.grid, reach)
         if edge is None:
             return self._end(COARSE)  # no clock edge of the set within the jitter's reach
         self._edge = edge
