@@ -218,9 +218,9 @@ def measure_latency(rf, sysclks_mhz=_SWEEP_MHZ, passes=3):
     # k/f off at each clock f, so only the true L leaves one time x (the STOP edge after the
     # trigger's) with floor(x f) in [lo - L, hi - L] at every f, each bound widened by 200 ps
     # for jitter. More than one L that fits (few sysclks, a far target) or none (a moving
-    # target, noise) raises, and nothing changes. Found, it is kept in rf.offsets["latency"]
-    # (saved with the calibration, read by make()), and the delay calibration, made with
-    # another L, is dropped: calibrate next.
+    # target, noise) raises, and nothing changes. Found, it is kept in the calibration's
+    # latency_counts (saved with it, read by make()), and its delay, made with another L, is
+    # dropped: calibrate next.
     port = rf.pulse_port
     kept = port.sysclks_hz, port.latency
     seen = {}
@@ -252,10 +252,9 @@ def measure_latency(rf, sysclks_mhz=_SWEEP_MHZ, passes=3):
             fits.append(k)
     if len(fits) != 1:
         raise ValueError("measure_latency: %r fit" % fits)
-    port.latency = rf.offsets["latency"] = fits[0]
-    rf.offsets.pop("pulse", None)
-    if rf.calibration_file:
-        rf.save()
+    rf.set_calibration((rf.calibration or device.Calibration()).replace(
+        delay_um=None, latency_counts=fits[0]))  # fmt: skip
+    port.latency = fits[0]
     return fits[0]
 
 
@@ -272,5 +271,5 @@ def make(calibration_file="rf_cal.json", trigger_pin="X3", stop_pin="X2", sysclk
     rf = device.Rangefinder(port, calibration_file=calibration_file,
                             sigma_um=1000 * pulse.SPEED_MM_S // f + 1)  # fmt: skip
     if latency is None:
-        port.latency = rf.offsets.get("latency")
+        port.latency = rf.calibration.latency_counts if rf.calibration else None
     return rf

@@ -189,7 +189,8 @@ def test_calibrated_bounds_hold_at_random_phases_with_ringing(clock):
     # 200 of 200 over 0.5-40 m: the clock's phase against the trigger, and countio's clk_sys
     # against the clock, drawn afresh for every shot.
     rf = calibrated(clock)
-    assert rf.jitter_ps == 0  # a falling-edge window: the count does not depend on the phase
+    # A falling-edge window: the count does not depend on the phase.
+    assert rf.calibration.jitter_ps == 0
     misses, statuses = missed(rf, clock, 200)
     assert misses == []
     assert statuses <= {pulse.OK, pulse.COARSE}
@@ -437,7 +438,7 @@ def test_an_unknown_chip_is_refused():
 def distance_mm_over(rf, runs=10, seed=21):
     # (numbers, coarse) of rf.distance_mm() over targets beyond the minimum range; each number
     # within sigma and the calibration's own interval of the truth.
-    cal = rf.offsets["pulse"][1] - rf.offsets["pulse"][0]
+    cal = rf.calibration.delay_um[1] - rf.calibration.delay_um[0]
     rng = random.Random(seed)
     numbers = coarse = 0
     for _ in range(runs):
@@ -543,7 +544,7 @@ def test_with_an_si5351_on_busio_the_grid_is_fine():
     world.distance_um = 12_000_000
     r = rf.measure(31_250_000, 10_000)
     assert r.status == pulse.OK
-    lo, hi = rf.offsets["pulse"][:2]
+    lo, hi = rf.calibration.delay_um[:2]
     assert r.width_um <= 10_000 + hi - lo  # sigma, and the calibration's own interval
     assert r.lo_um <= 12_000_000 <= r.hi_um
     assert RIGS["si5351"].unsafe(rf) == []  # outputs off, bus unlocked

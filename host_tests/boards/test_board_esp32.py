@@ -410,7 +410,7 @@ def test_with_ledc_at_40_mhz_the_pcnt_loses_edges(monkeypatch):
 def test_distance_mm_after_calibration_is_a_number_within_the_bounds(rig):
     # make()'s default sigma is one the clock's set reaches: distance_mm() gives a number.
     rig, rf = calibrated(seed=15, rig=rig)
-    cal = rf.offsets["pulse"][1] - rf.offsets["pulse"][0]
+    cal = rf.calibration.delay_um[1] - rf.calibration.delay_um[0]
     rng = random.Random(15)
     for _ in range(5):
         d = rng.randrange(rig.calibration_um, 40_000_001)

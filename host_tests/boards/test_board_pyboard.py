@@ -339,7 +339,8 @@ def test_measure_latency_refuses_what_one_sysclk_cannot_tell(monkeypatch):
     with pytest.raises(ValueError, match="fit"):
         rf_pyboard.measure_latency(rf, sysclks_mhz=(168,))
     port = rf.pulse_port
-    assert port.latency is None and port.sysclks_hz == OPTION and "latency" not in rf.offsets
+    assert port.latency is None and port.sysclks_hz == OPTION
+    assert rf.calibration.latency_counts is None
     assert pyb.freq()[0] == HOME and port.grid.freqs_hz == [84_000_000]
 
 
@@ -366,10 +367,10 @@ def test_the_latency_is_saved_with_the_calibration_and_read_by_make(tmp_path):
     assert rf_pyboard.measure_latency(rf) == 3
     rf.calibrate(3_000_000, 84_000_000, jitter=None)
     again = rf_pyboard.make(calibration_file=path, sysclks_hz=OPTION)
-    assert again.pulse_port.latency == 3 and "pulse" in again.offsets
+    assert again.pulse_port.latency == 3 and again.calibration.delay_um is not None
     # Measured again, the delay calibration (made with the L before) is dropped.
     rf_pyboard.measure_latency(again)
-    assert "pulse" not in rf_pyboard.make(calibration_file=path).offsets
+    assert rf_pyboard.make(calibration_file=path).calibration.delay_um is None
 
 
 def test_measure_latency_goes_home_after_ctrl_c():
@@ -761,7 +762,7 @@ def test_the_option_s_steps_in_docs_boards_md_run_as_written(tmp_path, monkeypat
     names = {"rf_pyboard": rf_pyboard}
     exec(compile(code, "docs/boards.md: rf_pyboard option", "exec"), names)
     rf = names["rf"]
-    assert rf.pulse_port.latency == 3 and "pulse" in rf.offsets
+    assert rf.pulse_port.latency == 3 and rf.calibration.delay_um is not None
     world.distance_um = 12_345_678
     assert holds(rf.measure(), 12_345_678)
     # The next boot's make() reads L from rf_cal.json (TIM2 made again: the old rf is gone).

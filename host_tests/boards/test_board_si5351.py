@@ -541,7 +541,7 @@ def test_without_the_50_mhz_cap_an_rp2350_at_150_mhz_gives_ok_with_the_truth_out
 def test_distance_mm_after_calibration_is_a_number_within_the_bounds():
     # The default sigma (1 cm) is reached: distance_mm() gives a number, never "coarse".
     rig, rf = calibrated()
-    cal = rf.offsets["pulse"][1] - rf.offsets["pulse"][0]
+    cal = rf.calibration.delay_um[1] - rf.calibration.delay_um[0]
     for d in (4_000_000, 12_345_678, 37_000_000):
         world.distance_um = d
         mm = rf.distance_mm()

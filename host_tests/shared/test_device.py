@@ -190,23 +190,24 @@ def test_calibration_is_saved_and_loaded():
     rf = rf_for(target, calibration_file=path)
     saved = rf.calibrate(250_000, F0, SIGMA, freqs_hz=(F,), average=1)
     again = rf_for(target, calibration_file=path)
-    assert again.offsets == saved
-    assert "pulse" in saved and ("phase:%d" % F) in saved
+    assert again.calibration == saved == rf.calibration
+    assert saved.delay_um is not None and [f for f, _ in saved.phase_mdeg] == [F]
 
 
 def test_a_corrupt_calibration_file_is_ignored():
     path = HERE + "/../../build/test_device_corrupt.json"
     with open(path, "w") as f:
         f.write('{"pulse:bisection:5000')  # cut short
-    assert rf_for(sim.Target(1), calibration_file=path).offsets == {}
+    rf = rf_for(sim.Target(1), calibration_file=path)
+    assert rf.uncalibrated and "not whole" in rf.calibration_why
 
 
-def test_calibration_that_fails_raises_and_keeps_the_old_offsets():
+def test_calibration_that_fails_raises_and_keeps_the_old_calibration():
     port = sim.PulsePort(sim.Target(30_000_000), max_count=2)  # 10 counts: every shot overflows
     rf = device.Rangefinder(port)
-    rf.offsets = {"pulse": [1000, 1234, 1100, 70]}
+    old = rf.set_calibration(device.Calibration((1000, 1234, 1100, 70)))
     raises(ValueError, "status overflow", rf.calibrate, 30_000_000, F0, SIGMA, average=1)
-    assert rf.offsets == {"pulse": [1000, 1234, 1100, 70]}
+    assert rf.calibration is old and old == device.Calibration((1000, 1234, 1100, 70))
 
 
 def test_an_uncalibrated_phase_frequency_is_an_error_once_others_are_calibrated():
@@ -232,7 +233,7 @@ def test_after_calibration_every_noiseless_bound_holds_the_truth():
     target = sim.Target(2_000_000, delay_ps=3100)
     rf = rf_for(target)
     rf.calibrate(2_000_000, F0, average=1)
-    lo, hi, mid, u = rf.offsets["pulse"]
+    lo, hi, mid, u = rf.calibration.delay_um
     assert lo <= 3100 * pulse.SPEED_MM_S // 2_000_000_000 <= hi and lo <= mid <= hi
     missed = 0
     for d in range(1_000_000, 40_000_001, 390_000):
@@ -284,11 +285,10 @@ def test_calibration_measures_the_jitter_and_measure_uses_it():
     target = sim.Target(1_000_000, delay_ps=2000, jitter_ps=300, seed=5)
     rf = rf_for(target)
     saved = rf.calibrate(1_000_000, F0, SIGMA, average=1)
-    assert 200 <= rf.jitter_ps <= 400 and rf.jitter == "uniform"
-    assert saved["jitter"] == [rf.jitter_ps, "uniform"]
+    assert 200 <= saved.jitter_ps <= 400 and saved.jitter == "uniform"
     target.distance_um = 12_345_678
     r = rf.measure(F0, SIGMA)
-    assert r.jitter_ps == rf.jitter_ps  # the stored jitter, unless told otherwise
+    assert r.jitter_ps == saved.jitter_ps  # the stored jitter, unless told otherwise
     assert not hasattr(rf.measure(F0, SIGMA, jitter_ps=0), "jitter_ps")  # the plain bisection
 
 
@@ -298,8 +298,9 @@ def test_the_jitter_is_saved_and_loaded():
         sim.Target(1_000_000, jitter_ps=100, jitter="gauss", seed=2), calibration_file=path
     )
     rf.calibrate(1_000_000, F0, SIGMA, average=1, jitter="gauss")
-    again = rf_for(sim.Target(1), calibration_file=path)
-    assert (again.jitter_ps, again.jitter) == (rf.jitter_ps, "gauss") and rf.jitter_ps > 0
+    again = rf_for(sim.Target(1), calibration_file=path).calibration
+    assert (again.jitter_ps, again.jitter) == (rf.calibration.jitter_ps, "gauss")
+    assert again.jitter_ps > 0
 
 
 def test_a_dithered_measurement_through_the_device_is_finer_than_the_jitter():
@@ -318,8 +319,7 @@ def test_shots_and_average_do_not_mix():
 
 def test_a_board_without_jitter_calibrates_to_none():
     rf = rf_for(sim.Target(1_000_000, delay_ps=2000))
-    rf.calibrate(1_000_000, F0, SIGMA, average=1)
-    assert rf.jitter_ps == 0
+    assert rf.calibrate(1_000_000, F0, SIGMA, average=1).jitter_ps == 0
 
 
 def test_the_repl_needs_no_physics():

@@ -1,12 +1,16 @@
 # Calibration with the target at a known distance: the board's delay (pulse port), the stop-time
 # jitter (the counts' spread across the stop time, jitter.Spread) and the phase offset of each
-# frequency (phase port), saved to and loaded from the calibration file (calstore.py).
+# frequency (phase port): a new Calibration (calibration.py) each time, saved to the calibration
+# file (calstore.py) and swapped in once.
 # Calibrating is a base of Rangefinder, on its measure() and read_phases().
 
 from .. import pulse
-from ..check import whole
+from ..check import one_of, whole
 from . import calstore
+from .calibration import LAWS, MAX_UM, Calibration
 from .contract import STATUS_NO_ECHO, STATUS_STOP_STUCK, TimeoutError
+
+MAX_SHOTS = 100_000  # TODO(lead): the pulsed path's stated maximum
 
 
 class Calibrating:
@@ -15,65 +19,92 @@ class Calibrating:
         # With the target at known_um: the board's delay (one for the port, at any f0 and any
         # method: an interval from the calibration's own bounds, so later bounds stay true) and
         # the phase offset of every frequency in freqs_hz. For the bisection also the stop-time
-        # jitter, of law `jitter` ("uniform" or "gauss"; None: not measured), from the counts'
-        # spread across the stop time (jitter.Spread); with jitter found, the delay comes from a
-        # measurement dithered over `shots`. sigma_um: fine, so the interval is narrow; the
-        # board's set may stop it wider (status coarse), which is fine. Saved to
-        # calibration_file if there is one.
-        whole("known_um", known_um, 0)
+        # jitter, of law `jitter` ("uniform" or "gauss"; None: not measured, the one before
+        # kept), from the counts' spread across the stop time (jitter.Spread); with jitter
+        # found, the delay comes from a measurement dithered over `shots`. sigma_um: fine, so the
+        # interval is narrow; the board's set may stop it wider (status coarse), which is fine.
+        # Returns the new Calibration, saved to calibration_file if there is one, then swapped
+        # in: a calibration that fails (or cannot be saved) leaves the one before in place.
+        whole("known_um", known_um, 0, MAX_UM)
         if f0_hz is None and not freqs_hz:
             raise ValueError("calibrate needs f0_hz (pulse) or freqs_hz (phase), or both")
-        # Measuring is what calibrating is; a calibration that fails leaves all as it was.
-        kept = (self.uncalibrated, dict(self.offsets), self.jitter_ps, self.jitter)
-        self.uncalibrated = False
-        try:
-            return self._calibrate(known_um, f0_hz, sigma_um, method, freqs_hz, average, jitter,
-                                   shots)  # fmt: skip
-        except BaseException:
-            self.uncalibrated, self.offsets, self.jitter_ps, self.jitter = kept
-            raise
-
-    def _calibrate(self, known_um, f0_hz, sigma_um, method, freqs_hz, average, jitter, shots):
+        if jitter is not None:
+            one_of("jitter", jitter, LAWS)
+        whole("shots", shots, 1, MAX_SHOTS)
+        new = self._calibration or Calibration()  # a lost one is calibrated afresh
         if f0_hz is not None:
-            self._check_range(known_um)
-            kept = self.offsets
-            self.offsets = {k: v for k, v in kept.items() if k != "pulse"}
-            try:
-                r = self.measure(f0_hz, sigma_um, method, average=average, raise_timeout=True,
-                                 jitter_ps=0)  # fmt: skip
-                if r.status not in (pulse.OK, pulse.COARSE):
-                    raise ValueError("calibration at %d um failed: status %s"
-                                     % (known_um, r.status))  # fmt: skip
-                found = None
-                if method == "bisection" and jitter is not None:
-                    found = (self._spread(r, f0_hz, jitter), jitter)
-                    if found[0]:
-                        r = self.measure(f0_hz, sigma_um, jitter_ps=found[0], jitter=jitter,
-                                         shots=shots, raise_timeout=True)  # fmt: skip
-                        if r.status not in (pulse.OK, pulse.COARSE):
-                            raise ValueError("calibration at %d um failed: status %s"
-                                             % (known_um, r.status))  # fmt: skip
-            finally:
-                self.offsets = kept
-            self.offsets["pulse"] = [r.lo_um - known_um, r.hi_um - known_um,
-                                     r.distance_um - known_um, r.u_um]  # fmt: skip
-            if found is not None:
-                self.jitter_ps, self.jitter = found
-                self.offsets["jitter"] = list(found)
+            new = self._delay(new.replace(delay_um=None), known_um, f0_hz, sigma_um, method,
+                              average, jitter, shots)  # fmt: skip
         if freqs_hz:
             from ..phase import calibration  # only a phase board installs the phase path
 
-            kept = self.offsets
-            self.offsets = {k: v for k, v in kept.items() if not k.startswith("phase:")}
-            try:
-                pts = self.read_phases(freqs_hz, average, raise_timeout=True)
-            finally:
-                self.offsets = kept
-            for f, off in calibration.offsets(pts, known_um, self.speed_mm_s).items():
-                self.offsets["phase:%d" % f] = off
+            new = new.replace(phase_mdeg=())
+            pts = self.read_phases(freqs_hz, average, raise_timeout=True, calibration=new)
+            new = new.replace(phase_mdeg=calibration.offsets(pts, known_um, self.speed_mm_s))
+        return self.set_calibration(new)
+
+    def set_calibration(self, calibration):
+        # Swaps in a Calibration (calibration.py), saved first to calibration_file if there is
+        # one: one that cannot be saved is not used. Returns it.
+        if not isinstance(calibration, Calibration):
+            raise ValueError("calibration must be a Calibration, got %r" % (calibration,))
         if self.calibration_file:
-            self.save()
-        return dict(self.offsets)
+            try:
+                calstore.save(self.calibration_file, calibration, self.files)
+            except OSError as e:
+                # CircuitPython's drive is read-only to code unless boot.py remounts it.
+                raise OSError("cannot write %s (%r): is the filesystem writable?"
+                              % (self.calibration_file, e)) from e  # fmt: skip
+        self._calibration = calibration
+        self.calibration_why = None
+        return calibration
+
+    def load(self):
+        # A file cut short or not whole falls back to the one before it; with none whole, the
+        # Rangefinder is uncalibrated (measure says so, and calibration_why says why) until
+        # calibrate() runs again. No file at all is a board never calibrated: it measures
+        # without a calibration, as it always has.
+        state, self._calibration, self.calibration_why = calstore.load(self.calibration_file,
+                                                                       self.files)  # fmt: skip
+        return state
+
+    @property
+    def calibration(self):
+        # The Calibration measurements take off; None when the saved one was lost.
+        return self._calibration
+
+    @property
+    def uncalibrated(self):
+        return self._calibration is None
+
+    def _calibration_for(self, calibration):
+        # The calibration asked for, else the Rangefinder's (None: lost).
+        if calibration is None:
+            return self._calibration
+        if not isinstance(calibration, Calibration):
+            raise ValueError("calibration must be a Calibration or None, got %r" % (calibration,))
+        return calibration
+
+    def _delay(self, base, known_um, f0_hz, sigma_um, method, average, jitter, shots):
+        # base with the delay (and, for the bisection, the jitter) found at known_um.
+        self._check_range(known_um)
+        r = self._measured(base, known_um, f0_hz, sigma_um, method, average, 0, None, None)
+        if method == "bisection" and jitter is not None:
+            base = base.replace(jitter_ps=self._spread(r, f0_hz, jitter), jitter=jitter)
+            if base.jitter_ps:
+                r = self._measured(base, known_um, f0_hz, sigma_um, method, 1, base.jitter_ps,
+                                   jitter, shots)  # fmt: skip
+        return base.replace(delay_um=(r.lo_um - known_um, r.hi_um - known_um,
+                                      r.distance_um - known_um, r.u_um))  # fmt: skip
+
+    def _measured(self, base, known_um, f0_hz, sigma_um, method, average, jitter_ps, jitter,
+                  shots):  # fmt: skip
+        r = self.measure(f0_hz, sigma_um, method, average=average, raise_timeout=True,
+                         jitter_ps=jitter_ps, jitter=jitter, shots=shots,
+                         calibration=base)  # fmt: skip
+        if r.status not in (pulse.OK, pulse.COARSE):
+            raise ValueError("calibration at %d um failed: status %s" % (known_um, r.status))
+        return r
 
     def _check_range(self, known_um):
         near = self.min_range_um()
@@ -103,21 +134,3 @@ class Calibrating:
             if readings[0] >= self.pulse_port.max_count:
                 raise ValueError("calibration failed: the counter overflowed")
             sweep.feed(readings[0], actual_hz)
-
-    def save(self):
-        try:
-            calstore.save(self.calibration_file, self.offsets, self.files)
-        except OSError as e:
-            # CircuitPython's drive is read-only to code unless boot.py remounts it.
-            raise OSError("cannot write %s (%r): is the filesystem writable?"
-                          % (self.calibration_file, e)) from e  # fmt: skip
-
-    def load(self):
-        # A file cut short falls back to the one before it; with none whole, the Rangefinder is
-        # uncalibrated (measure says so) until calibrate() runs again. No file at all is a
-        # board never calibrated: it measures, uncalibrated, as it always has.
-        state, self.offsets = calstore.load(self.calibration_file, self.files)
-        self.uncalibrated = state == calstore.LOST
-        saved = self.offsets.get("jitter")
-        if isinstance(saved, list) and len(saved) == 2:
-            self.jitter_ps, self.jitter = saved

@@ -1,13 +1,22 @@
-# A calibration kept on the board's file system so that a power cut never loses it silently:
-# written to PATH.tmp, then the old PATH moved to PATH.bak and PATH.tmp moved to PATH (os.rename
-# exists on MicroPython's VFS and on CircuitPython). A cut leaves PATH, or PATH.tmp complete, or
-# PATH.bak: load() takes the first of them that reads whole.
+# A calibration kept on the board's file system so that power cuts never lose more than the save
+# under way: written to PATH.tmp, then the old PATH moved to PATH.bak and PATH.tmp moved to PATH
+# (os.rename exists on MicroPython's VFS and on CircuitPython; a rename never lands on a file that
+# is there). load() takes the first of PATH, PATH.tmp, PATH.bak that reads whole: a record
+# (calibration.py) of at most MAX_BYTES, valid JSON, every field checked.
+#
+# A second cut must not lose what the first left: after a cut between the two renames, PATH.tmp
+# may be the one calibration whole, so save() first moves it to PATH before it writes PATH.tmp
+# again.
 #
 # `files` is what it writes through: anything with open(path, mode), rename(old, new) and
 # remove(path), as the module `os` plus the builtin open are (Files below); the tests pass a
 # file system that loses power at every byte.
 
 import json
+
+from .calibration import Calibration, from_record
+
+MAX_BYTES = 4096  # a record of MAX_PHASES offsets is some 1.5 KB
 
 
 class Files:
@@ -30,38 +39,81 @@ GOOD = "good"  # read whole, from PATH, PATH.tmp or PATH.bak
 LOST = "lost"  # there were files, and none reads whole: calibrate again
 
 
-def save(path, data, files=None):
-    # data: a dict of JSON values. Raises OSError if the file system refuses.
-    files = files or Files()
-    text = json.dumps(data)
+def check_files(files):
+    # None (the board's own file system) or an object with open, rename and remove.
+    for need in ("open", "rename", "remove"):
+        if files is not None and not callable(getattr(files, need, None)):
+            raise ValueError("files must have open, rename and remove (calstore.Files): no %s"
+                             % need)  # fmt: skip
+    return files or Files()
+
+
+def check_path(path):
+    if not isinstance(path, str) or not path:
+        raise ValueError("calibration_file must be a file name (a str) or None, got %r" % (path,))
+    return path
+
+
+def save(path, calibration, files=None):
+    # Raises OSError if the file system refuses.
+    check_path(path)
+    files = check_files(files)
+    if not isinstance(calibration, Calibration):
+        raise ValueError("calibration must be a Calibration, got %r" % (calibration,))
+    text = json.dumps(calibration.record())
+    if _read(files, path)[0] is None and _read(files, path + ".tmp")[0] is not None:
+        _move(files, path + ".tmp", path)  # the last save's cut left it whole only there
     with files.open(path + ".tmp", "w") as f:
         f.write(text)
-    for old, new in ((path + ".bak", None), (path, path + ".bak")):
-        try:
-            if new is None:
-                files.remove(old)
-            else:
-                files.rename(old, new)
-        except OSError:  # not there (yet): nothing to keep
-            pass
+    _remove(files, path + ".bak")
+    try:
+        files.rename(path, path + ".bak")
+    except OSError:  # not there (yet): nothing to keep
+        pass
     files.rename(path + ".tmp", path)
 
 
 def load(path, files=None):
-    # (state, data): (GOOD, the dict), or (FRESH, {}) or (LOST, {}).
-    files = files or Files()
-    seen = False
+    # (state, calibration, why): (GOOD, the Calibration, None or why PATH was passed over), or
+    # (FRESH, Calibration(), None), or (LOST, None, why each file was passed over).
+    check_path(path)
+    files = check_files(files)
+    seen = []
     for name in (path, path + ".tmp", path + ".bak"):
-        try:
-            with files.open(name) as f:
-                text = f.read()
-        except OSError:
-            continue
-        seen = True
-        try:
-            data = json.loads(text)
-        except ValueError:  # cut short, or garbled
-            continue
-        if isinstance(data, dict):
-            return GOOD, data
-    return (LOST if seen else FRESH), {}
+        calibration, why = _read(files, name)
+        if calibration is not None:
+            return GOOD, calibration, ("; ".join(seen) or None)
+        if why is not None:
+            seen.append("%s: %s" % (name, why))
+    if not seen:
+        return FRESH, Calibration(), None
+    return LOST, None, "; ".join(seen)
+
+
+def _read(files, name):
+    # (the Calibration, None), or (None, why it is not whole), or (None, None): no such file.
+    try:
+        with files.open(name) as f:
+            text = f.read(MAX_BYTES + 1)
+    except OSError:
+        return None, None
+    except Exception as e:  # bytes that do not decode: not whole
+        return None, "unreadable (%s)" % (e,)
+    if len(text) > MAX_BYTES:
+        return None, "over %d bytes" % MAX_BYTES
+    try:
+        return from_record(json.loads(text)), None
+    except Exception as e:  # cut short, garbled, or a field out of its range
+        return None, "not whole (%s)" % (e,)
+
+
+def _move(files, old, new):
+    _remove(files, new)
+    files.rename(old, new)
+
+
+def _remove(files, name):
+    try:
+        files.remove(name)
+    except OSError:  # not there: nothing to remove
+        pass

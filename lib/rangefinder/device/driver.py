@@ -6,44 +6,58 @@
 
 from .. import pulse
 from ..check import whole
-from . import ticks
+from . import calstore, ticks
 from .calibrating import Calibrating
+from .calibration import MAX_FREQ_HZ, MAX_UM, Calibration
 from .contract import _check_ports
 from .phases import Phases
 from .shots import Shots
 from .stepping import Stepping
 
 
+def _checked(name, lo, hi):
+    # A setting checked when it is set, as when it is passed.
+    def get(self):
+        return getattr(self, "_" + name)
+
+    def put(self, value):
+        setattr(self, "_" + name, whole(name, value, lo, hi))
+
+    return property(get, put)
+
+
 class Rangefinder(Calibrating, Phases, Stepping, Shots):
-    speed_mm_s = pulse.SPEED_MM_S  # the wave's speed; set it for sound or another medium
+    timeout_ms = _checked("timeout_ms", 1, 60_000)  # a shot comes back in microseconds
+    f0_hz = _checked("f0_hz", 1, MAX_FREQ_HZ)
+    sigma_um = _checked("sigma_um", 1, MAX_UM)
+    speed_mm_s = _checked("speed_mm_s", 1, 299_792_458_000)  # nothing outruns light in vacuum
 
     def __init__(self, pulse_port=None, phase_port=None, timeout_ms=200, calibration_file=None,
                  ticks_ms=None, ticks_diff=None, sleep_ms=None, files=None, f0_hz=None,
                  sigma_um=10_000):  # fmt: skip
         if pulse_port is None and phase_port is None:
             raise ValueError("need a pulse_port or a phase_port")
-        whole("timeout_ms", timeout_ms, 1, 60_000)  # a shot comes back in microseconds
         _check_ports(pulse_port, phase_port)
         self.pulse_port = pulse_port
         self.phase_port = phase_port
         self.timeout_ms = timeout_ms
+        self.speed_mm_s = pulse.SPEED_MM_S  # the wave's speed; set it for sound or another medium
+        if calibration_file is not None:
+            calstore.check_path(calibration_file)
         self.calibration_file = calibration_file
-        self.files = files  # what the calibration is written through (calstore.Files)
+        calstore.check_files(files)
+        self.files = files  # what the calibration is written through (None: calstore.Files)
         # What measure() and distance_mm() use when not told: the first clock (the port's top, or
         # 50 MHz for every whole Hz) and sigma.
         top = self._top_hz()  # and the grid checked
-        self.f0_hz = whole("f0_hz", f0_hz or min(top or 50_000_000, 100_000_000), 1)
-        self.sigma_um = whole("sigma_um", sigma_um, 1)
-        self.uncalibrated = False  # True when a saved calibration was lost: measure refuses
+        self.f0_hz = min(top or 50_000_000, 100_000_000) if f0_hz is None else f0_hz
+        self.sigma_um = sigma_um
         self.ticks_ms = ticks_ms or ticks.ticks_ms
         self.ticks_diff = ticks_diff or ticks.ticks_diff
         self.sleep_ms = sleep_ms or ticks.sleep_ms
-        # "pulse" -> [lo_um, hi_um, mid_um, u_um]: the board's delay as a distance, an interval
-        # that holds it; "phase:<freq_hz>" -> mdeg; "jitter" -> [jitter_ps, law].
-        self.offsets = {}
-        self.jitter_ps = 0  # the stop-time jitter the bisection assumes (calibrate measures it)
-        self.jitter = "uniform"
+        self._calibration = Calibration()  # what measurements take off (calibrating.py)
+        self.calibration_why = None  # why the file was passed over, when load() did
         self._pending = None  # the shot under way (Shots)
         self._measuring = 0  # > 0 while a measurement of many shots runs
-        if calibration_file:
+        if calibration_file is not None:
             self.load()

@@ -6,6 +6,7 @@
 from .. import vernier
 from ..check import items, whole
 from ..intmath import isqrt
+from .calibration import MAX_FREQ_HZ, MAX_PHASES
 from .contract import STATUS_NO_ECHO, STATUS_UNCALIBRATED, Failed, TimeoutError, _check_average
 
 
@@ -21,51 +22,53 @@ def circular_mean_mdeg(phases):
 
 
 class Phases:
-    def read_phases(self, freqs_hz, average=1, raise_timeout=False):
-        # [(actual_hz, p_mdeg), ...] with the calibration offsets taken off.
-        return self._drive(self.read_phases_steps(freqs_hz, average, raise_timeout))
+    def read_phases(self, freqs_hz, average=1, raise_timeout=False, calibration=None):
+        # [(actual_hz, p_mdeg), ...] with the calibration's offsets taken off (calibration: the
+        # Rangefinder's unless given; Calibration() for the raw phases).
+        return self._drive(self.read_phases_steps(freqs_hz, average, raise_timeout, calibration))
 
-    def read_phases_steps(self, freqs_hz, average=1, raise_timeout=False):
+    def read_phases_steps(self, freqs_hz, average=1, raise_timeout=False, calibration=None):
         # read_phases() as a generator (see measure_steps).
-        if not freqs_hz:
-            raise ValueError("freqs_hz must name at least one frequency")
+        if not isinstance(freqs_hz, (list, tuple)) or not 1 <= len(freqs_hz) <= MAX_PHASES:
+            raise ValueError("freqs_hz must name 1 to %d frequencies, got %r"
+                             % (MAX_PHASES, freqs_hz))  # fmt: skip
         port = self.phase_port
         if port is None:
             raise ValueError("this Rangefinder has no phase_port")
         _check_average(average)
-        if self.uncalibrated:
+        cal = self._calibration_for(calibration)
+        if cal is None:
             r = Failed("phase", STATUS_UNCALIBRATED, [])
         else:
-            r = yield from self._guarded(port, self._read_phases(freqs_hz, port, average))
+            r = yield from self._guarded(port, self._read_phases(freqs_hz, port, average, cal))
         if isinstance(r, Failed) and raise_timeout and r.status == STATUS_NO_ECHO:
             raise TimeoutError("no phase reading within %d ms" % self.timeout_ms)
         return r
 
-    def _read_phases(self, freqs_hz, port, average):
+    def _read_phases(self, freqs_hz, port, average, cal):
         points = []
         for f in freqs_hz:
             readings, actual_hz = yield from self._read(f, port, average)
             if isinstance(readings, str):
                 return Failed("phase", readings, points + [(actual_hz, None)])
             p = circular_mean_mdeg(readings)
-            off = self.offsets.get("phase:%d" % actual_hz)
-            if off is None and any(k.startswith("phase:") for k in self.offsets):
-                # Offsets differ from one frequency to the next: one missing is not zero.
-                raise ValueError("no phase calibration at %d Hz: calibrate there" % actual_hz)
+            off = cal.phase_offset_mdeg(actual_hz)
             if off is not None:
                 p = (p - off) % vernier.TURN
             points.append((actual_hz, p))
         return points
 
     def measure_phase(self, f_hz, df_hz, average=1, window=0, u_phase_mdeg=None,
-                      raise_timeout=False):  # fmt: skip
+                      raise_timeout=False, calibration=None):  # fmt: skip
         # A two-frequency Vernier measurement at the frequencies really made. u_phase_mdeg: the
         # meter's phase noise; None takes the port's u_phase_mdeg, reduced by the averaging.
+        whole("f_hz", f_hz, 1, MAX_FREQ_HZ)
+        whole("df_hz", df_hz, 1, MAX_FREQ_HZ - f_hz)
         _check_average(average)
         if u_phase_mdeg is None:
             u = getattr(self.phase_port, "u_phase_mdeg", 0)
             u_phase_mdeg = -(-u * 1000 // isqrt(average * 1_000_000))
-        pts = self.read_phases((f_hz, f_hz + df_hz), average, raise_timeout)
+        pts = self.read_phases((f_hz, f_hz + df_hz), average, raise_timeout, calibration)
         if isinstance(pts, Failed):
             return pts
         (f1, p1), (f2, p2) = pts

@@ -1,9 +1,9 @@
 # A pulsed measurement: a stepper (pulsed/methods.py) driven over the pulse port, `average` shots
-# per frequency and their median count fed, the calibrated delay taken off at the end. Stepping
-# is a base of Rangefinder, on the shots of Shots (shots.py).
+# per frequency and their median count fed, the calibration's delay taken off the result (a new
+# result: calibration.Calibrated). Stepping is a base of Rangefinder, on the shots of Shots
+# (shots.py).
 
 from .. import pulse
-from ..intmath import isqrt
 from ..pulsed import grids
 from ..pulsed.methods import Settings
 from .contract import (
@@ -24,24 +24,25 @@ _ADVICE = {
     STATUS_STOP_STUCK: "stop input high before the trigger: check the receiver",
 }
 
-_LOST = "the calibration in %s was lost (cut short, no good backup): calibrate() again"
+_LOST = "the calibration in %s was lost (%s): calibrate() again"
 
 
 class Stepping:
     def measure(self, f0_hz=None, sigma_um=None, method="bisection", gap_hz=None, average=1,
                 raise_timeout=False, jitter_ps=None, jitter=None, shots=None,
-                raise_uncalibrated=False):  # fmt: skip
+                raise_uncalibrated=False, calibration=None):  # fmt: skip
         # A pulsed measurement; average: shots per frequency (their median count is fed).
-        # jitter_ps, jitter: the stop-time jitter (None: what calibrate measured); shots: the
-        # most shots in all, the rest of them dithered finer than the jitter (jitter.py). f0_hz
-        # and sigma_um default to the Rangefinder's (its port's top clock, 1 cm).
+        # jitter_ps, jitter: the stop-time jitter (None: the calibration's); shots: the most
+        # shots in all, the rest of them dithered finer than the jitter (jitter.py). f0_hz and
+        # sigma_um default to the Rangefinder's (its port's top clock, 1 cm); calibration to its
+        # own (rf.calibration; Calibration() for the raw result).
         return self._drive(self.measure_steps(f0_hz, sigma_um, method, gap_hz, average,
                                               raise_timeout, jitter_ps, jitter, shots,
-                                              raise_uncalibrated))  # fmt: skip
+                                              raise_uncalibrated, calibration))  # fmt: skip
 
     def measure_steps(self, f0_hz=None, sigma_um=None, method="bisection", gap_hz=None, average=1,
                       raise_timeout=False, jitter_ps=None, jitter=None, shots=None,
-                      raise_uncalibrated=False):  # fmt: skip
+                      raise_uncalibrated=False, calibration=None):  # fmt: skip
         # measure() as a generator: it yields while a shot is under way and returns the result,
         # for a caller with its own loop (aio.py). Close it if you stop early: the port's clocks
         # go back then.
@@ -51,24 +52,25 @@ class Stepping:
         _check_average(average)
         if shots is not None and average != 1:
             raise ValueError("average must be 1 with shots: each shot is one dithered reading")
+        cal = self._calibration_for(calibration)
         bisection = method == "bisection"
-        if bisection:  # what is not asked: the Rangefinder's sigma, the jitter calibrate found
-            sigma_um = self.sigma_um if sigma_um is None else sigma_um
-            jitter_ps = self.jitter_ps if jitter_ps is None else jitter_ps
-            jitter = self.jitter if jitter is None else jitter
-        asked = Settings(f0_hz or self.f0_hz, sigma_um, method, gap_hz,
-                         port.grid if bisection else None, self.speed_mm_s, jitter_ps or 0,
-                         jitter or "uniform", shots)  # fmt: skip
+        if bisection and cal is not None:  # what is not asked: the calibration's jitter
+            jitter_ps = cal.jitter_ps if jitter_ps is None else jitter_ps
+            jitter = cal.jitter if jitter is None else jitter
+        asked = Settings(self.f0_hz if f0_hz is None else f0_hz,
+                         self.sigma_um if bisection and sigma_um is None else sigma_um, method,
+                         gap_hz, port.grid if bisection else None, self.speed_mm_s,
+                         jitter_ps or 0, jitter or "uniform", shots)  # fmt: skip
         s = asked.stepper()
-        if self.uncalibrated:
+        if cal is None:
             r = Failed(s.method, STATUS_UNCALIBRATED, [])
         else:
             r = yield from self._guarded(port, self._run_stepper(s, port, average))
         if raise_timeout and r.status == STATUS_NO_ECHO:
             raise TimeoutError("no echo within %d ms" % self.timeout_ms)
         if raise_uncalibrated and r.status == STATUS_UNCALIBRATED:
-            raise ValueError(_LOST % self.calibration_file)
-        return r
+            raise ValueError(_LOST % (self.calibration_file, self.calibration_why))
+        return r if isinstance(r, Failed) else cal.take_off(r)
 
     def _run_stepper(self, s, port, average):
         while not s.done:
@@ -79,18 +81,7 @@ class Stepping:
             if n >= port.max_count:
                 return Failed(s.method, STATUS_OVERFLOW, s.shots + [(actual_hz, n)])
             s.feed(n, actual_hz)
-        r = s.result
-        off = self.offsets.get("pulse")
-        if off:
-            # The delay lies in [lo, hi]: so the distance lies in [r.lo - hi, r.hi - lo], never
-            # below 0, and the uncertainties add (GUM, uncorrelated).
-            lo, hi, mid, u = off
-            r.lo_um = max(0, r.lo_um - hi)
-            r.hi_um = max(0, r.hi_um - lo)
-            r.width_um = r.hi_um - r.lo_um
-            r.distance_um = min(max(r.distance_um - mid, r.lo_um), r.hi_um)
-            r.u_um = isqrt(r.u_um * r.u_um + u * u) + 1
-        return r
+        return s.result
 
     def distance_mm(self):
         # The distance in whole millimetres, as a distance sensor gives it: only from a result
