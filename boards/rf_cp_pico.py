@@ -36,8 +36,11 @@
 #   counted (a real echo shuts it at least one whole high half after it opened);
 # - the gates' and flip-flops' delays, the emitter's, the cables': delays in time, the same at
 #   every clock: rf.calibrate(...) takes them off;
-# - countio's 16-bit counter is extended by CircuitPython (a wrap interrupt adds 65536): a count
-#   is never cut short;
+# - countio's 16-bit counter is extended by CircuitPython (a wrap interrupt adds 65536) into a
+#   32-bit mp_int_t, which wraps in turn (past 2**31 - 1 it reads negative, past 2**32 small
+#   again): a shot read more than max_count counts' time after its trigger (34 s at 31.25 MHz:
+#   a loop held up, start() read at the REPL) could have wrapped, and is an overflow, never a
+#   count;
 # - countio's B input needs both halves of CLK strictly over one CPU clock (RP2040 datasheet
 #   4.5.2.5): the PIO wave's halves are k >= 2 CPU clocks; pwmio's (its CC = (duty * TOP +
 #   32767) // 65534, PWMOut.c) are 2 of 4, 2 and 3 of 5, ... for TOP + 1 = k >= 4 (at k = 3 the
@@ -73,6 +76,8 @@ import digitalio
 import microcontroller
 
 from rangefinder import device
+from rangefinder.check import items, whole
+from rangefinder.device import ticks
 from rangefinder.pulsed import grids
 
 # The CPU clock CircuitPython starts each chip at (the pico-sdk's SYS_CLK_HZ): put back after
@@ -99,11 +104,37 @@ def home_hz():
     raise ValueError("unknown chip %r: RP2040 or RP2350 only" % name)
 
 
+def _pin(name, value):
+    # A microcontroller.Pin (board.GP2, ...): never a number, a str or None.
+    if not isinstance(value, microcontroller.Pin):
+        raise ValueError("%s must be a board pin (board.GPn), got %r" % (name, value))
+    return value
+
+
+def _needs(name, value, *methods):
+    # An object with these methods (busio.I2C, the Si5351 driver): never a number or None.
+    for m in methods:
+        if not callable(getattr(value, m, None)):
+            raise ValueError("%s must have %s(), got %r" % (name, m, value))
+    return value
+
+
+def _cpu_clocks(name, clocks):
+    # CPU clocks the PLL may be set to: 1 or more, each 48 MHz (USB) to 200 MHz.
+    for f in items(name, clocks):
+        whole(name, f, 48_000_000, 200_000_000)
+    return clocks
+
+
 def clock_grid(cpu_clocks_hz, first_k, last_k=8, cycles=1, min_hz=1_000_000):
     # Whole-Hz clocks F / (cycles k), k in first_k..last_k, for each CPU clock F; setting(f)
     # gives (F, cycles k). Each half the B pin sees must last over one CPU clock: k >= 2 for
     # the PIO square wave (2 cycles a period, k each), k >= 4 for the PWM (high 2 of 4 at
-    # least; at k = 3 pwmio is high 1 cycle of 3).
+    # least; at k = 3 pwmio is high 1 cycle of 3). k up to 256 (1 MHz from 2 x 128 MHz).
+    _cpu_clocks("cpu_clocks_hz", cpu_clocks_hz)
+    whole("first_k", first_k, 1, 256)
+    whole("last_k", last_k, first_k, 256)
+    whole("cycles", cycles, 1, 2)  # the PWM's 1, the PIO wave's 2 cycles a period
     return grids.Divided(cpu_clocks_hz, [cycles * k for k in range(first_k, last_k + 1)],
                          min_hz=min_hz)  # fmt: skip
 
@@ -115,6 +146,7 @@ def pll_clocks_hz():
 
 def set_cpu(grid, freq_hz):
     # The CPU clock for grid clock freq_hz; returns the divider to use.
+    _needs("grid", grid, "setting")  # a grids.Divided (clock_grid)
     cpu, div = grid.setting(freq_hz)
     if microcontroller.cpu.frequency != cpu:
         microcontroller.cpu.frequency = cpu
@@ -124,8 +156,13 @@ def set_cpu(grid, freq_hz):
 class WindowCounter:
     # countio counting the gated clock through the window; the subclasses make the clock.
     def __init__(self, trigger_pin, stop_pin, count_pin):
+        _pin("trigger_pin", trigger_pin)
+        _pin("stop_pin", stop_pin)
+        _pin("count_pin", count_pin)
         self.max_count = 1 << 30
         self.stuck = False
+        self._t0 = 0  # the ms ticks at the trigger
+        self._most_ms = 0  # the ms in which the window can pass max_count at the clock set
         self.home_hz = home_hz()
         self.counter = countio.Counter(count_pin, edge=countio.Edge.RISE)
         self.trigger = digitalio.DigitalInOut(trigger_pin)
@@ -144,12 +181,18 @@ class WindowCounter:
         # at once, flip-flop 1 takes it at its next clock edge and shuts a window still open).
         self.trigger.value = False
 
+    def _clocked(self, freq_hz):
+        # The clock made, what set_clock returns; the time it takes to count max_count.
+        self._most_ms = self.max_count * 1000 // freq_hz
+        return freq_hz
+
     def fire(self):
         self.trigger.value = False
         self.counter.reset()
         # STOP high before the trigger is a stuck receiver or latch, not a near target.
         self.stuck = self.stop.value
         if not self.stuck:
+            self._t0 = ticks.ticks_ms()
             self.trigger.value = True
 
     def poll(self):
@@ -158,6 +201,8 @@ class WindowCounter:
         if not self.stop.value:
             return None  # the window is still open
         n = self.counter.count  # STOP high: the window is shut, the count final
+        if not 0 <= ticks.ticks_diff(ticks.ticks_ms(), self._t0) < self._most_ms:
+            return self.max_count  # open long enough to pass max_count: it may have wrapped
         if n < EXTRA:
             return device.STOP_STUCK  # shut with nothing through: it never opened (STOP stuck)
         return n - EXTRA
@@ -166,11 +211,13 @@ class WindowCounter:
 class CountioPort(WindowCounter):
     # The clock from a PIO square wave.
     def __init__(self, clock_pin, trigger_pin, stop_pin, count_pin, cpu_clocks=None):
+        _pin("clock_pin", clock_pin)
+        clocks = pll_clocks_hz() if cpu_clocks is None else _cpu_clocks("cpu_clocks", cpu_clocks)
         WindowCounter.__init__(self, trigger_pin, stop_pin, count_pin)
         import adafruit_pioasm
         import rp2pio
 
-        self.grid = clock_grid(cpu_clocks or pll_clocks_hz(), 2, cycles=2)
+        self.grid = clock_grid(clocks, 2, cycles=2)
         self.sm = rp2pio.StateMachine(adafruit_pioasm.assemble(SQUARE), 2 * self.grid.freqs_hz[0],
                                       first_set_pin=clock_pin)  # fmt: skip
 
@@ -178,7 +225,7 @@ class CountioPort(WindowCounter):
         f = grids.nearest(self.grid, freq_hz, "a whole divider")
         set_cpu(self.grid, f)
         self.sm.frequency = 2 * f  # set after the CPU clock: its divider comes from it
-        return self.sm.frequency // 2  # read back: what the divider really makes
+        return self._clocked(self.sm.frequency // 2)  # read back: what the divider really makes
 
 
 class LockedI2C:
@@ -186,10 +233,14 @@ class LockedI2C:
     # CircuitPython's: taken in a bounded wait, and given back whatever happens, even when
     # Ctrl-C lands in unlock() itself (then unlocked again, a few tries, before it is raised).
     def __init__(self, i2c):
-        self.i2c = i2c
+        self.i2c = _needs("i2c", i2c, "try_lock", "writeto", "unlock")  # a busio.I2C
         self.held = False
 
     def writeto_mem(self, addr, memaddr, buf):
+        whole("addr", addr, 0x08, 0x77)  # 7-bit, the reserved ones out
+        whole("memaddr", memaddr, 0, 0xFF)
+        if not isinstance(buf, (bytes, bytearray, memoryview)):
+            raise ValueError("buf must be bytes, got %r" % (buf,))
         try:
             for _ in range(1000):
                 self.held = self.i2c.try_lock()  # noted before it is tested: see finally
@@ -222,6 +273,7 @@ class Si5351Port(WindowCounter):
     # user's: each half of CLK0 (45 % at worst) must outlast one CPU clock, so the top is 2/5
     # of it, and TOP_HZ for the front's budget.
     def __init__(self, clock, trigger_pin, stop_pin, count_pin):
+        _needs("clock", clock, "set_near", "enable")  # the Si5351 driver
         WindowCounter.__init__(self, trigger_pin, stop_pin, count_pin)
         from rangefinder.device.si5351 import Grid
 
@@ -238,7 +290,7 @@ class Si5351Port(WindowCounter):
         # The driver's relock wait after a PLL reset (0 if nothing was reset): the device
         # sleeps it before the shot.
         self.settle_ms = self.clock.settle_ms
-        return made
+        return self._clocked(made)
 
     def idle(self):
         # The measurement is over: the Si5351's outputs off (the emitter's clock with them).
@@ -249,10 +301,12 @@ class PwmPort(WindowCounter):
     # The clock from pwmio: F/k with a whole divider 1 and TOP = k - 1, high CC = floor(k/2)
     # cycles of k at duty_cycle 32768 (PWMOut.c's rounding: half only for an even k).
     def __init__(self, clock_pin, trigger_pin, stop_pin, count_pin, cpu_clocks=None):
+        _pin("clock_pin", clock_pin)
+        clocks = pll_clocks_hz() if cpu_clocks is None else _cpu_clocks("cpu_clocks", cpu_clocks)
         WindowCounter.__init__(self, trigger_pin, stop_pin, count_pin)
         import pwmio
 
-        self.grid = clock_grid(cpu_clocks or pll_clocks_hz(), 4)
+        self.grid = clock_grid(clocks, 4)
         self.pwm = pwmio.PWMOut(clock_pin, duty_cycle=32768, frequency=self.grid.freqs_hz[0],
                                 variable_frequency=True)  # fmt: skip
 
@@ -260,7 +314,7 @@ class PwmPort(WindowCounter):
         f = grids.nearest(self.grid, freq_hz, "a whole divider")
         set_cpu(self.grid, f)
         self.pwm.frequency = f  # set after the CPU clock: TOP comes from it
-        return self.pwm.frequency  # read back: what the PWM really makes
+        return self._clocked(self.pwm.frequency)  # read back: what the PWM really makes
 
 
 def make(calibration_file="/rf_cal.json", clock="pio", cpu_clocks_hz=None, trigger_pin=board.GP2,
@@ -269,10 +323,16 @@ def make(calibration_file="/rf_cal.json", clock="pio", cpu_clocks_hz=None, trigg
     # clock_pin: the PIO clock's pin (GP6) or the PWM clock's (GP8: slice 4, off countio's 3).
     pins = (trigger_pin, stop_pin, count_pin)
     sigma = SIGMA_UM
+    if cpu_clocks_hz is not None:
+        _cpu_clocks("cpu_clocks_hz", cpu_clocks_hz)
+    _pin("sda_pin", sda_pin)  # checked whatever the clock: a wrong one is wrong all the same
+    _pin("scl_pin", scl_pin)
     if clock == "pio":
-        port = CountioPort(clock_pin or board.GP6, *pins, cpu_clocks=cpu_clocks_hz)
+        port = CountioPort(board.GP6 if clock_pin is None else clock_pin, *pins,
+                           cpu_clocks=cpu_clocks_hz)  # fmt: skip
     elif clock == "pwm":
-        port = PwmPort(clock_pin or board.GP8, *pins, cpu_clocks=cpu_clocks_hz)
+        port = PwmPort(board.GP8 if clock_pin is None else clock_pin, *pins,
+                       cpu_clocks=cpu_clocks_hz)  # fmt: skip
     elif clock == "si5351":
         import busio
 

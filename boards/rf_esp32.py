@@ -48,17 +48,33 @@ import esp32
 from machine import I2C, PWM, Pin
 
 from rangefinder import device
+from rangefinder.check import whole
 from rangefinder.device.si5351 import Grid, Si5351
 from rangefinder.pulsed import grids
 
 _MAX = 32767
 TOP_HZ = 33_000_000  # the gated front's 12.6 ns and PCNT's 12.5 ns under 45 % of a period
 SIGMA_LEDC_UM = 8_000_000  # what LEDC's 5 clocks reach: c / (2 * 20 MHz) = 7.5 m wide
+LAST_GPIO = 48  # the ESP32-S3's; the ESP32 has 0..39 (the firmware refuses what it lacks)
+
+
+def _needs(name, value, *methods):
+    # An object with these methods (a machine.Pin, the clock): never a number, a str or None.
+    for m in methods:
+        if not callable(getattr(value, m, None)):
+            raise ValueError("%s must have %s(), got %r" % (name, m, value))
+    return value
 
 
 def ledc_grid(src_hz=80_000_000, width=20, min_hz=1_000_000, max_hz=TOP_HZ):
     # The whole-Hz frequencies LEDC makes exactly with a whole divider: src * 256 / (div * 2**r),
     # div a multiple of 256, for the r MicroPython 1.26+ picks (min(floor(log2(src / f)), 16)).
+    # src_hz: LEDC's clock (APB's 80 MHz; REF_TICK's 1 MHz); width: its 20-bit duty at most;
+    # max_hz: LEDC's top, half its clock (a half of one cycle).
+    whole("src_hz", src_hz, 1_000_000, 80_000_000)
+    whole("width", width, 1, 20)
+    whole("min_hz", min_hz, 1, src_hz // 2)
+    whole("max_hz", max_hz, min_hz, src_hz // 2)
     freqs = []
     for r in range(1, 17):
         for k in range(1, 1024):
@@ -78,9 +94,11 @@ class LedcClock:
     settle_ms = 0  # no PLL to relock: the shot fires at once
 
     def __init__(self, pin):
-        self.pwm = PWM(pin, freq=1_000_000, duty_u16=0)  # no square wave until a measurement
+        # No square wave until a measurement.
+        self.pwm = PWM(_needs("pin", pin, "value"), freq=1_000_000, duty_u16=0)
 
     def set_near(self, output, grid, freq_hz):
+        whole("output", output, 0, 0)  # one output: LEDC's pin
         self.pwm.init(freq=grids.nearest(grid, freq_hz, "LEDC"), duty_u16=32768)
         return self.pwm.freq()
 
@@ -93,10 +111,17 @@ class PcntPort:
     _EXTRA = 1  # the edge the falling-edge window counts beyond floor((T + delays) * f)
 
     def __init__(self, clock, trigger, stop, clock_pin, window_pin, unit=0, grid=None):
-        self.clock = clock  # an Si5351 (output 0 is the counting clock) or a LedcClock
-        self.trigger = trigger
-        self.stop = stop
-        self.grid = grid or Grid(min_hz=1_000_000, max_hz=TOP_HZ)
+        # clock: an Si5351 (output 0 is the counting clock) or a LedcClock.
+        self.clock = _needs("clock", clock, "set_near", "enable")
+        self.trigger = _needs("trigger", trigger, "value")
+        self.stop = _needs("stop", stop, "value")
+        _needs("clock_pin", clock_pin, "value")
+        _needs("window_pin", window_pin, "value")
+        whole("unit", unit, 0, 7)  # the ESP32's 8 PCNT units
+        if grid is None:
+            grid = Grid(min_hz=1_000_000, max_hz=TOP_HZ)
+        grids.top_hz(grid)  # a grid, or a ValueError naming it
+        self.grid = grid
         self.max_count = _MAX
         self.settle_ms = 0
         self._over = False
@@ -156,6 +181,11 @@ class PcntPort:
 def make(calibration_file="rf_cal.json", clock="si5351", sda_pin=21, scl_pin=22, i2c_id=0,
          trigger_pin=25, stop_pin=26, clock_pin=34, window_pin=35, ledc_pin=18,
          pcnt_unit=0):  # fmt: skip
+    for name, gpio in (("sda_pin", sda_pin), ("scl_pin", scl_pin), ("trigger_pin", trigger_pin),
+                       ("stop_pin", stop_pin), ("clock_pin", clock_pin),
+                       ("window_pin", window_pin), ("ledc_pin", ledc_pin)):  # fmt: skip
+        whole(name, gpio, 0, LAST_GPIO)
+    whole("i2c_id", i2c_id, 0, 1)  # the ESP32's two I2C controllers
     if clock == "si5351":
         i2c = I2C(i2c_id, scl=Pin(scl_pin), sda=Pin(sda_pin), freq=400_000)
         source, grid, sigma = Si5351(i2c), None, 10_000  # every exact whole Hz: 1 cm

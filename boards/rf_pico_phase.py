@@ -51,6 +51,14 @@ if TYPE_CHECKING:
 _NO_EDGE = 0xFFFFFFFF
 
 
+def _needs(name, value, *methods):
+    # An object with these methods (a machine.Pin, the clock): never a number, a str or None.
+    for m in methods:
+        if not callable(getattr(value, m, None)):
+            raise ValueError("%s must have %s(), got %r" % (name, m, value))
+    return value
+
+
 @rp2.asm_pio()
 def if_delay():
     pull(block)  # the CPU arms a reading with the timeout, in counts
@@ -75,9 +83,13 @@ class PhasePort:
         # if_hz: 2 IF periods within the default 200 ms timeout_ms, and a count (2 system
         # clocks) at most a few degrees of the IF.
         self.if_hz = whole("if_hz", if_hz, 10, 1_000_000)
-        self.clock = clock
+        self.clock = _needs("clock", clock, "set_freq", "enable")
+        _needs("ref", ref, "value")
+        _needs("rx", rx, "value")
+        whole("sm_id", sm_id, 0, 11)  # the RP2350's 12 (the firmware refuses what a chip lacks)
         self.settle_ms = 0
-        self.u_phase_mdeg = u_phase_mdeg  # the meter's phase noise: measure yours and set it
+        # The meter's phase noise (measure yours and set it): half a turn says nothing at all.
+        self.u_phase_mdeg = whole("u_phase_mdeg", u_phase_mdeg, 0, vernier.TURN // 2)
         self.grid = Grid(min_hz=1_000_000 + 2 * if_hz, max_hz=150_000_000)
         self.lo_grid = Grid(min_hz=1_000_000, max_hz=150_000_000)
         self.f_sm = machine.freq()
@@ -125,6 +137,10 @@ class PhasePort:
 
 
 def make(calibration_file="rf_cal.json", sda_pin=4, scl_pin=5, i2c_id=0, ref_pin=8, rx_pin=9):
+    for name, gpio in (("sda_pin", sda_pin), ("scl_pin", scl_pin), ("ref_pin", ref_pin),
+                       ("rx_pin", rx_pin)):  # fmt: skip
+        whole(name, gpio, 0, 47)  # the RP2350B's 48 (the firmware refuses what a chip lacks)
+    whole("i2c_id", i2c_id, 0, 1)
     i2c = I2C(i2c_id, scl=Pin(scl_pin), sda=Pin(sda_pin), freq=400_000)
     port = PhasePort(Si5351(i2c), Pin(ref_pin, Pin.IN), Pin(rx_pin, Pin.IN))
     return device.Rangefinder(phase_port=port, calibration_file=calibration_file)

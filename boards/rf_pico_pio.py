@@ -96,6 +96,8 @@ def tof_count():
 
 SYNC_COUNTS = 1  # the synchroniser's 2 system clocks, in counts of 2 clocks
 RATED_HZ = {"RP2040": 133_000_000, "RP2350": 150_000_000}
+OVERCLOCK_HZ = 200_000_000  # make(overclock=True)'s top
+MACHINES = {"RP2040": 8, "RP2350": 12}  # PIO state machines: 2 or 3 blocks of 4
 HOME_HZ = {"RP2040": 125_000_000, "RP2350": 150_000_000}  # the boot clock, put back in idle()
 
 
@@ -110,8 +112,23 @@ def chip():
 
 def pio_grid(max_sys_hz, min_hz=24_000_000):
     # Counting clocks f_sys / 2 for f_sys in 48 MHz .. max_sys_hz; setting(f) gives (f_sys, 2).
+    whole("max_sys_hz", max_sys_hz, 48_000_000, OVERCLOCK_HZ)
     return grids.rp2040_pll(divider=2, min_hz=min_hz, sys_min_hz=48_000_000,
                             sys_max_hz=max_sys_hz)  # fmt: skip
+
+
+def _flag(name, value):
+    # True or False only: 1, 0 or None are not a yes or a no here.
+    if value is not True and value is not False:
+        raise ValueError("%s must be True or False, got %r" % (name, value))
+    return value
+
+
+def _pin(name, value):
+    # A machine.Pin (the state machine takes its number): never a number, a str or None.
+    if not callable(getattr(value, "value", None)):
+        raise ValueError("%s must be a machine.Pin, got %r" % (name, value))
+    return value
 
 
 class PioCounterPort:
@@ -121,9 +138,15 @@ class PioCounterPort:
         self.timeout_counts = whole("timeout_counts", timeout_counts, 1, 0x7FFFFFFF)
         self.max_count = timeout_counts + 1
         c = chip()
-        self.grid = grid or pio_grid(200_000_000 if overclock else RATED_HZ[c])  # grids.Divided
-        self.trigger, self.stop = trigger, stop
-        self.home_hz = home_hz or HOME_HZ[c]  # put back after each measurement (idle)
+        whole("sm_id", sm_id, 0, MACHINES[c] - 1)
+        top = OVERCLOCK_HZ if _flag("overclock", overclock) else RATED_HZ[c]
+        self.grid = pio_grid(top) if grid is None else grid  # grids.Divided
+        if not callable(getattr(self.grid, "setting", None)):  # set_clock's (f_sys, cycles)
+            raise ValueError("grid must be a grids.Divided, got %r" % (grid,))
+        self.trigger, self.stop = _pin("trigger", trigger), _pin("stop", stop)
+        if home_hz is not None:
+            whole("home_hz", home_hz, 48_000_000, top)
+        self.home_hz = HOME_HZ[c] if home_hz is None else home_hz  # put back after each (idle)
         self.sm = rp2.StateMachine(sm_id, tof_count, set_base=trigger, jmp_pin=stop)
 
     def set_clock(self, freq_hz):
@@ -170,7 +193,7 @@ def make(trigger_pin=2, stop_pin=3, calibration_file="rf_cal.json", sm_id=0, ove
     # sigma_um: what measure() and distance_mm() ask for when not told. The PIO set (whole-kHz
     # PLL clocks) reaches 20 cm at every distance from 2.3 to 40 m (a median of 3 cm), so
     # distance_mm() answers there; measure(f0_hz, sigma_um) goes as fine as the set allows.
-    trigger = Pin(trigger_pin, Pin.OUT, value=0)
-    stop = Pin(stop_pin, Pin.IN, Pin.PULL_DOWN)
+    trigger = Pin(whole("trigger_pin", trigger_pin, 0, 47), Pin.OUT, value=0)
+    stop = Pin(whole("stop_pin", stop_pin, 0, 47), Pin.IN, Pin.PULL_DOWN)
     port = PioCounterPort(trigger, stop, sm_id=sm_id, overclock=overclock)
     return device.Rangefinder(port, calibration_file=calibration_file, sigma_um=sigma_um)

@@ -57,12 +57,29 @@ import sys
 from machine import I2C, Pin, freq, mem32
 
 from rangefinder import device
+from rangefinder.check import whole
 from rangefinder.device.si5351 import Grid, Si5351
 
 # The PWM block of each chip: its base, and the raw wrap flags INTR (one bit per slice; write 1
 # to clear) after the slices' registers (RP2040-DS 4.5.3; RP2350-DS 12.5.3, table 1131).
 PWM_MAPS = {"RP2040": (0x40050000, 0xA4), "RP2350": (0x400A8000, 0xF4)}
 TOP_HZ = 50_000_000  # the gated front's budget: 8.5 ns under CLK0's low half (45 % at worst)
+
+
+def _needs(name, value, *methods):
+    # An object with these methods (a machine.Pin, the clock): never a number, a str or None.
+    for m in methods:
+        if not callable(getattr(value, m, None)):
+            raise ValueError("%s must have %s(), got %r" % (name, m, value))
+    return value
+
+
+def _channel_b(name, gpio):
+    # An odd GPIO of 1..29: a PWM channel B, on slice (gpio >> 1) & 7 (the RP2040's GPIOs; the
+    # RP2350's map to the same slices).
+    if not whole(name, gpio, 1, 29) & 1:
+        raise ValueError("%s must be a PWM channel-B (odd) GPIO, got %r" % (name, gpio))
+    return gpio
 
 
 def pwm_map():
@@ -79,11 +96,10 @@ class PwmCounterPort:
     EXTRA_COUNTS = 1  # the window holds ceil((T + d) f) pulses: one more than the floor
 
     def __init__(self, clock, trigger, stop, count_gpio=7):
-        if not count_gpio & 1:
-            raise ValueError("count_gpio must be a PWM channel-B (odd) GPIO, got %r" % count_gpio)
-        self.clock = clock
-        self.trigger = trigger
-        self.stop = stop
+        _channel_b("count_gpio", count_gpio)
+        self.clock = _needs("clock", clock, "set_near", "enable")
+        self.trigger = _needs("trigger", trigger, "value")
+        self.stop = _needs("stop", stop, "value")
         self.sys_hz = freq()  # the clock the grid is made for: set_clock checks it is still so
         # B input: each half of CLK0 (45 % at worst) over one system clock; the front's budget.
         self.grid = Grid(min_hz=1_000_000, max_hz=min(TOP_HZ, 2 * self.sys_hz // 5))
@@ -138,6 +154,11 @@ class PwmCounterPort:
 
 def make(calibration_file="rf_cal.json", sda_pin=4, scl_pin=5, i2c_id=0, trigger_pin=2,
          stop_pin=3, count_pin=7):  # fmt: skip
+    for name, gpio in (("sda_pin", sda_pin), ("scl_pin", scl_pin), ("trigger_pin", trigger_pin),
+                       ("stop_pin", stop_pin)):  # fmt: skip
+        whole(name, gpio, 0, 47)  # the RP2350B's 48 (the firmware refuses what a chip lacks)
+    _channel_b("count_pin", count_pin)
+    whole("i2c_id", i2c_id, 0, 1)
     i2c = I2C(i2c_id, scl=Pin(scl_pin), sda=Pin(sda_pin), freq=400_000)
     trigger = Pin(trigger_pin, Pin.OUT, value=0)
     port = PwmCounterPort(Si5351(i2c), trigger, Pin(stop_pin, Pin.IN, Pin.PULL_DOWN), count_pin)

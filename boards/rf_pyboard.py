@@ -59,6 +59,7 @@
 import pyb
 
 from rangefinder import device, pulse
+from rangefinder.check import items, whole
 from rangefinder.pulsed import grids
 
 HOME_HZ = 168_000_000  # the pyboard's documented sysclk: where idle() puts back what it changed
@@ -67,6 +68,10 @@ _HALF = 0x20000000  # a capture less than this after the trigger is after it
 _LEAD = 20_000  # counts between arming and the trigger edge (238 us at 84 MHz): time to set it up
 _RANGE = 1 << 16  # counts the board measures (117 km at 84 MHz): max_count
 _WAIT = 2 * _RANGE  # counts after the trigger with no capture: no echo
+# The range ends in hardware: CH4 (no pin) compares at _WAIT counts after the trigger, and its
+# interrupt ends the shot. The capture is 30 bits: a STOP edge 2**30 counts or more after the
+# trigger (a poll 12.8 s late at 84 MHz, a start() read at the REPL) would read as a small count,
+# and one after the range's end is overflow instead, whenever the shot is read.
 # The latency: between STOP's edge and the count (RM0090 18.3.4-5), TI2 is taken at CK_INT edges
 # (no filter: f_DTS = f_CK_INT), the first after the edge (floor(T f) + 1 edges after the
 # trigger's, for a STOP edge T after it), and CCR2 takes CNT a resynchroniser's CK_INT edges
@@ -93,20 +98,35 @@ _RESYNC = 3
 _SWEEP_MHZ = (36, 40, 42, 48, 54, 56, 60, 64, 72, 84, 96, 108, 120, 144, 168)  # USB's: >= 36
 
 
+def _sysclks(sysclks_hz):
+    # 1 to 20 sysclks (pyb.freq()'s list has 20: 8 to 168 MHz), each in that range.
+    items("sysclks_hz", sysclks_hz)
+    if len(sysclks_hz) > 20:
+        raise ValueError("sysclks_hz must hold at most 20 sysclks, got %d" % len(sysclks_hz))
+    for s in sysclks_hz:
+        whole("sysclks_hz", s, 8_000_000, HOME_HZ)
+    return sysclks_hz
+
+
 def timer_grid(sysclks_hz=(HOME_HZ,)):
     # The option's clocks: CK_INT = sysclk / 2 for each sysclk, as pyb.freq(sysclk) sets the
     # buses (pclk1 = sysclk / 4, doubled for the timers).
-    return grids.Table([s // 2 for s in sysclks_hz])
+    return grids.Table([s // 2 for s in _sysclks(sysclks_hz)])
 
 
 class TimerPort:
     def __init__(self, trigger_pin="X3", stop_pin="X2", sysclks_hz=None, latency=None):
+        if sysclks_hz is not None:
+            _sysclks(sysclks_hz)
+        if latency is not None:
+            whole("latency", latency, 0, 7)  # measure_latency's range
         self.tim = pyb.Timer(2, prescaler=0, period=_MASK)
         self.trigger_pin = pyb.Pin(trigger_pin)
         self.stop_pin = pyb.Pin(stop_pin)
         self.tim.channel(3, pyb.Timer.OC_FORCED_INACTIVE, pin=self.trigger_pin)  # TRIGGER low
         self.ic = self.tim.channel(2, pyb.Timer.IC, pin=self.stop_pin, polarity=pyb.Timer.RISING,
                                    callback=self._echo)  # fmt: skip
+        self.end = self.tim.channel(4, pyb.Timer.OC_TIMING, compare=0)  # the range's end
         self.sysclks_hz = sysclks_hz  # None: the clocks found, left alone
         self.latency = latency  # L in counts, measured (measure_latency); None: not known
         self.max_count = _RANGE
@@ -117,6 +137,8 @@ class TimerPort:
         self._start = 0  # the trigger's count
         self._stop = None  # the first capture after it
         self._armed = False  # a shot under way, no capture yet
+        self._ended = False  # the range is over (CH4's interrupt)
+        self._late = False  # STOP rose after it: beyond the range
         self._stuck = False
         self._next()
 
@@ -137,14 +159,23 @@ class TimerPort:
         # sampled. That is the latch's job.
         if self._armed:
             c = self.ic.capture()
-            if (c - self._start) & _MASK < _HALF:
+            if self._ended:
+                self._late = True  # past the range: its count may have wrapped, never a count
+                self._armed = False
+            elif (c - self._start) & _MASK < _HALF:
                 self._stop = c
                 self._armed = False
+
+    def _range_over(self, tim):
+        # CH4's compare interrupt (a hard IRQ), _WAIT counts after the trigger: the range is
+        # over. Earlier captures were taken (their interrupts come first: they flagged first).
+        self._ended = True
 
     def set_clock(self, freq_hz):
         # One clock for the whole measurement: whatever freq_hz is, the clock of this
         # measurement's sysclk. With the option, its sysclk is set at the first shot, with
         # pyb.freq()'s default buses, and only with L measured (see _RESYNC).
+        whole("freq_hz", freq_hz, 1)  # what the stepper asks; the clock is the measurement's
         s = self.sysclks_hz
         self._l = _RESYNC if self.latency is None else self.latency
         if s and self._sysclk is None:
@@ -171,20 +202,24 @@ class TimerPort:
         # the latch's reset) at the compare count, in step with the counter. Armed first: the
         # capture's interrupt may come before channel() ends.
         self._start = (self.tim.counter() + _LEAD) & _MASK
+        self.end.compare((self._start + _WAIT) & _MASK)  # before the flags: no old match counts
+        self._ended = self._late = False
         self._armed = True
+        self.end.callback(self._range_over)  # its pending flag cleared, then enabled
         self.tim.channel(3, pyb.Timer.OC_ACTIVE, pin=self.trigger_pin, compare=self._start,
                          polarity=pyb.Timer.HIGH)  # fmt: skip
 
     def poll(self):
         if self._stuck:
             return device.STOP_STUCK
-        gone = (self.tim.counter() - self._start) & _MASK  # counts since the trigger
         if self._stop is not None:
             n = (self._stop - self._start) & _MASK  # < _HALF: _echo took it so
             # floor(T f) (see _RESYNC); fewer than L counts: STOP was sampled high at or before
             # the trigger's own edge, risen after fire()'s check: stuck, never a count.
             return n - self._l if n >= self._l else device.STOP_STUCK
-        if self._armed and _WAIT < gone < _HALF:
+        if self._late:
+            return self.max_count  # STOP rose after the range: overflow
+        if self._ended:
             # No capture within the board's range: no echo, or the STOP line went high after
             # fire()'s check, before the trigger, and stayed there (no rising edge: stuck).
             return device.STOP_STUCK if self._stop_high() else device.NO_ECHO
@@ -198,6 +233,7 @@ class TimerPort:
         # high, and a new compare would then make no edge). TRIGGER low also clears the latch:
         # STOP falls, ready for the next shot's check and edge.
         self._armed = False
+        self.end.callback(None)  # no range to end until the next shot
         self.tim.channel(3, pyb.Timer.OC_FORCED_INACTIVE, pin=self.trigger_pin)
 
     def idle(self):
@@ -221,7 +257,14 @@ def measure_latency(rf, sysclks_mhz=_SWEEP_MHZ, passes=3):
     # target, noise) raises, and nothing changes. Found, it is kept in the calibration's
     # latency_counts (saved with it, read by make()), and its delay, made with another L, is
     # dropped: calibrate next.
-    port = rf.pulse_port
+    port = getattr(rf, "pulse_port", None)
+    if not isinstance(port, TimerPort):
+        raise ValueError("rf must be a Rangefinder on this board's TimerPort (make()), got %r"
+                         % (rf,))  # fmt: skip
+    for m in items("sysclks_mhz", sysclks_mhz):
+        whole("sysclks_mhz", m, 8, HOME_HZ // 1_000_000)
+    _sysclks([m * 1_000_000 for m in sysclks_mhz])  # and at most 20 of them
+    whole("passes", passes, 1, 10)  # 3 tell noise from a lag; 10 x 20 sysclks is 200 shots
     kept = port.sysclks_hz, port.latency
     seen = {}
     try:
@@ -270,6 +313,7 @@ def make(calibration_file="rf_cal.json", trigger_pin="X3", stop_pin="X2", sysclk
     f = min(sysclks_hz) // 2 if sysclks_hz else port.grid.freqs_hz[0]
     rf = device.Rangefinder(port, calibration_file=calibration_file,
                             sigma_um=1000 * pulse.SPEED_MM_S // f + 1)  # fmt: skip
-    if latency is None:
-        port.latency = rf.calibration.latency_counts if rf.calibration else None
+    if latency is None and rf.calibration is not None:
+        saved = rf.calibration.latency_counts
+        port.latency = None if saved is None else whole("the saved latency", saved, 0, 7)
     return rf

@@ -316,6 +316,62 @@ def test_countio_counts_past_its_16_bit_counter():
     assert abs(n - (world.now - opened) * 31_250_000) <= 2
 
 
+def window_open_for(seconds):
+    # countio on a window left open `seconds` at 31.25 MHz: its count then.
+    world.reset()
+    world.front = "gated"
+    world.fault = "stuck_low"
+    world.wiring = {"trigger": 2, "stop": 3, "count": 7, "clock": lambda: 31_250_000}
+    counter = countio.Counter(board.GP7, edge=countio.Edge.RISE)
+    counter.reset()
+    world.write_pin(2, 1)
+    world.now += seconds
+    return counter.count
+
+
+def test_countio_s_count_wraps_as_its_32_bit_mp_int_t():
+    # 2**31 counts take 68.7 s at 31.25 MHz: past that the count reads negative, past 2**32
+    # (137.4 s) small again.
+    assert window_open_for(60) > 1 << 30
+    assert window_open_for(70) < 0
+    assert 0 < window_open_for(138) < 20_000_000  # 0.6 s of counts
+
+
+def shot_read_late(clock):
+    # One shot at the clock's f0, its echo 2**32 + 5000 periods after the trigger, read after
+    # that: countio's count has wrapped to about 5000. Returns the reading and max_count.
+    rig = RIGS[clock]
+    rf = rig.build(12_000_000)
+    flight = Fraction(2**32 + 5_000, rig.f0_hz)
+    world.distance_um = int(flight * SPEED_MM_S * 1000 / 2)
+    f = rf.start(rig.f0_hz)
+    world.now += flight + 1
+    assert rf.ready()
+    return rf.result()[0], rf.pulse_port.max_count, f
+
+
+@pytest.mark.parametrize("clock", RIGS)
+def test_a_shot_read_after_the_count_could_wrap_is_overflow_never_a_count(clock):
+    reading, max_count, _ = shot_read_late(clock)
+    assert reading >= max_count
+
+
+def poll_without_the_read_time_rule(self):
+    # poll() as it was: the count as countio gives it, whenever it is read.
+    if self.stuck:
+        return device.STOP_STUCK
+    if not self.stop.value:
+        return None
+    n = self.counter.count
+    return device.STOP_STUCK if n < rf_cp_pico.EXTRA else n - rf_cp_pico.EXTRA
+
+
+def test_without_the_read_time_rule_a_wrapped_count_is_a_near_target(monkeypatch):
+    monkeypatch.setattr(rf_cp_pico.WindowCounter, "poll", poll_without_the_read_time_rule)
+    reading, _, f = shot_read_late("pio")
+    assert 0 <= reading < 10_000  # 48 m, for a target 20 million km away
+
+
 def test_countio_needs_a_free_channel_b_pin():
     world.reset()
     with pytest.raises(RuntimeError, match="Channel B"):
@@ -587,6 +643,25 @@ def test_an_i2c_device_gone_is_an_error_and_the_bus_is_unlocked():
     assert rig.unsafe(rf) == []
     world.fault = None
     assert rf.measure(rig.f0_hz, rig.sigma_um).status == pulse.OK
+
+
+def chain(e):
+    # An exception and those it was raised while handling (CPython's __context__).
+    while e is not None:
+        yield e
+        e = e.__context__
+
+
+def test_an_i2c_device_gone_on_busio_keeps_circuitpython_s_errno_and_says_what_was_done():
+    rig = RIGS["si5351"]
+    rf = rig.build(12_000_000)
+    world.fault, world.i2c_gone_after = "i2c_gone", 2
+    with pytest.raises(OSError) as e:
+        rf.measure(rig.f0_hz, rig.sigma_um)
+    assert e.value.errno == e.value.args[0] == 19  # ENODEV, as busio raises it
+    assert "Si5351 at 0x60 stopped answering during enable()" in str(e.value)  # idle()'s
+    assert "during set_freq(0, " in " ".join(map(str, chain(e.value)))  # where it went
+    assert rig.unsafe(rf) == []
 
 
 def measure_with_ctrl_c_at_each_unlock():

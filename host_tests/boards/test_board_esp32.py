@@ -287,6 +287,17 @@ def test_counter_overflow_is_reported_not_wrapped():
     assert rig.unsafe(rf) == []
 
 
+def test_without_the_irq_max_flag_a_wrapped_count_is_a_count(monkeypatch):
+    # Removal: a handler that clears the flags (value() would hang otherwise) and notes nothing.
+    # The PCNT reset at its max (the fake counts as the TRM says), and the rest is read as a
+    # count: never an overflow.
+    monkeypatch.setattr(rf_esp32.PcntPort, "_overflow", lambda self, pcnt: pcnt.irq().flags())
+    rig, rf = build(Esp32.overflow_um)
+    r = rf.measure(F0_HZ, 10_000)
+    assert r.status != device.STATUS_OVERFLOW
+    assert all(n is None or n < rf.pulse_port.max_count for _, n in r.shots)
+
+
 def test_the_shot_waits_for_the_si5351_to_relock():
     rig, rf = build(seed=9)
     port = rf.pulse_port

@@ -56,11 +56,19 @@ def make(**kw):
     return rf
 
 
+def a_moment():
+    # A loop on the board takes time; the fake world's moves only by calls into the fakes (the
+    # device layer's loop sleeps 0 ms between polls), and the board's poll() makes none while
+    # it waits: TIM2's interrupts set what it reads.
+    world.sleep_ms(0)
+
+
 def one_shot(rf, f_hz=84_000_000):
     actual = rf.start(f_hz)
     for _ in range(1000):
         if rf.ready():
             return rf.result(), actual
+        a_moment()
     raise AssertionError("the shot never ended")
 
 
@@ -237,6 +245,7 @@ def test_a_prescaled_count_is_no_whole_number_of_its_periods():
             n = port.poll()
             if n is not None:
                 break
+            a_moment()
         port.disarm()
         offsets.add(n + rf_pyboard._RESYNC - whole_periods(f))
     assert len(offsets) == 2, offsets
@@ -594,6 +603,7 @@ def test_the_latch_holds_stop_high_until_disarm_clears_it_for_the_next_check():
         n = port.poll()
         if n is not None:
             break
+        a_moment()
     assert n == whole_periods(84_000_000) and port._stop_high()
     port.disarm()
     assert not port._stop_high()  # 3.5 ns (nRD to Q) later: the next call's read
@@ -623,12 +633,14 @@ def late_echo_after_disarm(monkeypatch):
     port.fire()
     while world.shots == 0:
         assert port.poll() is None
+        a_moment()
     port.disarm()
     port.fire()
     for _ in range(1000):
         n = port.poll()
         if n is not None:
             return n
+        a_moment()
     raise AssertionError("the shot never ended")
 
 
@@ -675,6 +687,35 @@ def test_a_target_beyond_the_range_is_overflow():
     world.distance_um = 150_000_000_000  # 150 km: past 2**16 counts at 84 MHz
     r = make().measure(84_000_000, 10_000)
     assert r.status == device.STATUS_OVERFLOW
+
+
+def echo_past_the_capture_s_wrap(rf):
+    # A measurement whose one shot is read 13 s after its trigger (a loop held up, a REPL
+    # stepping by hand), its STOP edge 2**30 + 10 000 counts at 84 MHz after it: TIM2 counts
+    # to its period 0x3FFFFFFF and wraps (pyb.Timer's docs: TIM2's period is 30 bits), so the
+    # capture reads about 10 000 counts after the trigger's. Returns the result.
+    flight = Fraction(2**30 + 10_000, 84_000_000)
+    world.distance_um = int(flight * pulse.SPEED_MM_S * 1000 / 2)
+    steps = rf.measure_steps(84_000_000, 10_000)
+    next(steps)  # the shot is fired and under way
+    world.now += 13
+    pyb._sync()  # TIM2's interrupts meanwhile
+    try:
+        while True:
+            next(steps)
+    except StopIteration as e:
+        return e.value
+
+
+def test_a_stop_edge_past_the_capture_s_wrap_is_overflow_never_a_count():
+    r = echo_past_the_capture_s_wrap(make())
+    assert r.status == device.STATUS_OVERFLOW
+
+
+def test_without_the_range_s_end_the_wrapped_capture_is_a_count(monkeypatch):
+    monkeypatch.setattr(rf_pyboard.TimerPort, "_range_over", lambda self, tim: None)
+    r = echo_past_the_capture_s_wrap(make())
+    assert r.status == pulse.COARSE and r.shots[0][1] < 20_000  # 17 km: the truth far outside
 
 
 # pyb.freq(): never by default; with the option one sysclk per measurement, home after.

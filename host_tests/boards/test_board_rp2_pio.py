@@ -261,6 +261,16 @@ def test_no_stop_edge_is_no_echo_and_trigger_is_low():
     assert not world.trigger_high() and not port.sm.active()
 
 
+def test_a_stop_past_the_timeout_is_no_echo_never_a_wrapped_count():
+    # X counts down from timeout_counts and the program stops at 0 (its jmp falls through, X
+    # 0xFFFFFFFF): no count wraps, and an echo past the board's range is no echo. At 62.5 MHz
+    # a count is 16 ns: 500 counts are 8 us, the echo here comes at 12 us.
+    world.distance_um = 1_800_000_000  # 1.8 km
+    port = rf_pico_pio.PioCounterPort(machine.Pin(TRIG), machine.Pin(STOP), timeout_counts=500)
+    r = device.Rangefinder(port).measure(62_500_000, 100_000)
+    assert r.status == device.STATUS_NO_ECHO and r.shots[0][1] is None
+
+
 def test_stop_stuck_high_is_stop_stuck_and_the_emitter_stays_dark():
     world.fault = "stuck_high"
     rf = make()

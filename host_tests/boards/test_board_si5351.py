@@ -210,6 +210,86 @@ def test_an_i2c_device_that_does_not_answer_is_a_clear_error():
         rf_pico_si5351.make(calibration_file=None)
 
 
+def test_an_i2c_device_that_does_not_answer_keeps_its_errno():
+    world.reset()
+    with pytest.raises(OSError) as e:
+        rf_pico_si5351.make(calibration_file=None)
+    assert e.value.errno == e.value.args[0] == 5
+
+
+def test_a_chip_lost_during_set_freq_says_so_and_keeps_the_errno():
+    chip, s = chip_alone()
+    world.fault, world.i2c_gone_after = "i2c_gone", 1  # the MultiSynth's block goes through
+    with pytest.raises(OSError) as e:
+        s.set_freq(0, 30_000_000)
+    assert e.value.errno == e.value.args[0] == 5
+    assert "Si5351 at 0x60 stopped answering during set_freq(0, 30000000 Hz)" in str(e.value)
+
+
+def test_a_chip_lost_during_enable_says_so():
+    chip, s = chip_alone()
+    s.set_freq(0, 30_000_000)
+    chip.refuse = True
+    with pytest.raises(OSError, match=r"stopped answering during enable\(0, 1\)") as e:
+        s.enable(0, 1)
+    assert e.value.errno == 5
+
+
+def test_a_bus_error_without_an_errno_keeps_its_words():
+    # rf_cp_pico's LockedI2C raises this when busio's lock is never given back.
+    class LocksUp:
+        writes = 0
+
+        def writeto_mem(self, addr, memaddr, buf):
+            self.writes += 1
+            if self.writes > 1:  # the driver's first write (outputs off) went through
+                raise OSError("the I2C bus stayed locked")
+
+    s = si5351.Si5351(LocksUp())
+    with pytest.raises(OSError, match="during set_freq.*the I2C bus stayed locked"):
+        s.set_freq(0, 30_000_000)
+
+
+@pytest.mark.parametrize("bad", [True, 3, -1, 10**30, 0.0])
+def test_an_output_the_driver_has_not_is_refused(bad):
+    _, s = chip_alone()
+    with pytest.raises(ValueError, match=r"output must be an int in \[0, 2\]"):
+        s.set_freq(bad, 30_000_000)
+    with pytest.raises(ValueError, match=r"outputs must be an int in \[0, 2\]"):
+        s.enable(bad)
+
+
+@pytest.mark.parametrize("kw", [{"address": True}, {"address": 0x80}, {"address": 0},
+                                {"xtal_hz": 0}, {"xtal_hz": 10**30},
+                                {"xtal_hz": True}])  # fmt: skip
+def test_an_address_or_crystal_out_of_range_is_refused(kw):
+    world.reset()
+    world.i2c_devices = {0x60: FakeSi5351()}
+    with pytest.raises(ValueError, match=list(kw)[0]):
+        si5351.Si5351(machine.I2C(0), **kw)
+
+
+@pytest.mark.parametrize("bad", [None, 1, "i2c"])
+def test_a_bus_that_cannot_write_is_refused(bad):
+    with pytest.raises(ValueError, match=r"i2c must have writeto_mem\(\)"):
+        si5351.Si5351(bad)
+
+
+@pytest.mark.parametrize("kw, words", [
+    ({"max_hz": 10**30}, r"max_hz must be an int in \[2500, 150000000\]"),  # was 150 MHz
+    ({"min_hz": 200_000_000}, r"min_hz must be an int in \[1, 150000000\]"),
+])  # fmt: skip
+def test_a_grid_past_the_chip_s_top_is_refused_not_cut(kw, words):
+    with pytest.raises(ValueError, match=words):
+        si5351.Grid(**kw)
+
+
+@pytest.mark.parametrize("bad", [30e6, True, 2_499, 150_000_001])
+def test_a_frequency_that_is_no_whole_hz_in_range_is_refused(bad):
+    with pytest.raises(ValueError, match=r"freq_hz must be an int in \[2500, 150000000\]"):
+        si5351.settings(bad)
+
+
 def test_a_frequency_the_clock_cannot_make_is_an_error():
     _, s = chip_alone()
     with pytest.raises(ValueError, match="cannot make exactly"):
@@ -392,6 +472,22 @@ def test_counter_overflow_is_reported_not_wrapped():
     assert r.status == device.STATUS_OVERFLOW
 
 
+def test_without_the_wrap_flag_a_wrapped_count_is_a_count(monkeypatch):
+    # Removal: poll() reading CTR alone. The slice's 16-bit counter wrapped (the fake counts as
+    # RP2040-DS 4.5 says), and what is left is read as a count: never an overflow.
+    def poll(self):
+        if not self.stop.value():
+            return None
+        return machine.mem32[self.base + 0x08] & 0xFFFF
+
+    monkeypatch.setattr(rf_pico_si5351.PwmCounterPort, "poll", poll)
+    rig = PicoSi5351Rig()
+    rf = rig.build(rig.overflow_um)
+    r = rf.measure(F0_HZ, 10_000)
+    assert r.status != device.STATUS_OVERFLOW
+    assert all(n is None or n < rf.pulse_port.max_count for _, n in r.shots)
+
+
 @pytest.mark.parametrize("chip, sys_hz, top_hz", [("RP2040", 125_000_000, 50_000_000),
                                                  ("RP2040", 100_000_000, 40_000_000),
                                                  ("RP2350", 150_000_000, 50_000_000)])  # fmt: skip
@@ -570,6 +666,26 @@ def test_the_i2c_device_gone_mid_measurement_is_an_error_then_ok():
     world.fault = None
     r = rf.measure(F0_HZ, 10_000)
     assert r.status == pulse.OK and rig.unsafe(rf) == []
+
+
+def chain(e):
+    # An exception and those it was raised while handling (CPython's __context__).
+    while e is not None:
+        yield e
+        e = e.__context__
+
+
+def test_the_i2c_device_gone_mid_measurement_says_what_was_being_done():
+    rig = PicoSi5351Rig()
+    rf = rig.build(7_500_000)
+    world.fault, world.i2c_gone_after = "i2c_gone", 2
+    with pytest.raises(OSError) as e:
+        rf.measure(F0_HZ, 10_000)
+    # The chip went in set_freq; idle()'s enable() (all outputs off), in the device layer's
+    # finally, finds it gone too, and that is what reaches the caller (set_freq's in its chain).
+    assert e.value.errno == 5
+    assert "Si5351 at 0x60 stopped answering during enable()" in str(e.value)
+    assert "during set_freq(0, 50000000 Hz)" in " ".join(map(str, chain(e.value)))
 
 
 def test_ctrl_c_at_any_call_leaves_the_board_safe_and_usable():

@@ -171,7 +171,7 @@ def test_bisection_for_sound_runs_to_the_end(page):
 def test_bad_input_shows_the_packages_error(page):
     set_inputs(page, **{"b-f0": 0})
     page.click("#b-start")
-    assert page.inner_text("#b-error") == "ValueError: f0_hz must be an int > 0, got 0"
+    assert page.inner_text("#b-error") == "ValueError: f0_hz must be an int in [1, 2**60), got 0"
     assert page.is_disabled("#b-next")
     set_inputs(page, **{"b-distance": 7_500_000, "b-f0": 50_000_000, "b-sigma": 10_000})
     page.click("#b-start")
@@ -227,7 +227,7 @@ def test_repl_runs_micropython_against_the_package(page):
     page.fill("#r-code", "pulse.Bisection(0, 1)")  # names stay between runs; errors are shown
     page.click("#r-run")
     err = page.locator("#r-out .error").inner_text()
-    assert err.strip().endswith("ValueError: f0_hz must be an int > 0, got 0"), err
+    assert err.strip().endswith("ValueError: f0_hz must be an int in [1, 2**60), got 0"), err
     page.fill("#r-code", 'print("ok")')
     page.click("#r-run")
     assert page.inner_text("#r-out").rstrip().endswith("ok")

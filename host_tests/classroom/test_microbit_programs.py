@@ -136,7 +136,7 @@ def test_the_qstrs_for_the_firmware_are_the_core_names_and_strings():
     qstrs = microbit.core_qstrs(microbit.stripped_core())
     for q in ("pulse.py", "vernier", "Bisection", "freq_hz", "u_phase_mdeg", "ambiguous"):
         assert q in qstrs
-    assert "%s must be an int > 0, got %r" in qstrs
+    assert "%s must be an int in [1, 2**60), got %r" in qstrs
     assert "def" not in qstrs and "return" not in qstrs  # keywords are not strings
 
 

@@ -5,7 +5,9 @@ ports/raspberrypi/common-hal/countio/Counter.c: the pin must be a PWM channel-B 
 (both channels) is claimed; the slice runs pwm_get_default_config() (DIV 1, TOP 0xFFFF) in
 PWM_DIV_B_RISING (or _FALLING) mode, so its 16-bit counter CTR counts the B pin's edges; the
 wrap IRQ adds 65536 to the software count; reading `count` adds CTR to it and zeroes CTR;
-setting `count` (and `reset()`) zeroes CTR and sets the software count.
+setting `count` (and `reset()`) zeroes CTR and sets the software count. The software count is an
+mp_int_t, 32 bits on the RP2040 (datasheets.py "cp.countio_bits"): it wraps as C's does there,
+so past 2**31 - 1 counts `count` reads negative, and past 2**32 small again.
 
 The slice counts what it samples: the RP2040's PWM counter advances at most once per clk_sys
 cycle (RP2040 datasheet, PWM chapter), so the B input is taken at clk_sys, a clock free-running
@@ -19,6 +21,12 @@ import microcontroller
 import world as _world
 from datasheets import PART
 from world import world
+
+
+def _mp_int(n):
+    # n as the port's mp_int_t holds it: two's complement, cp.countio_bits wide.
+    bits = PART["cp.countio_bits"]
+    return (n + (1 << (bits - 1))) % (1 << bits) - (1 << (bits - 1))
 
 
 class Edge:
@@ -79,7 +87,8 @@ class Counter:
     def _advance(self, n):
         wrap = PART["cp.countio_wrap"]
         total = self._ctr + n
-        self._count += wrap * (total // wrap)  # counter_interrupt_handler: += 65536 a wrap
+        # counter_interrupt_handler: += 65536 a wrap
+        self._count = _mp_int(self._count + wrap * (total // wrap))
         self._ctr = total % wrap
 
     def _check(self):
@@ -92,7 +101,7 @@ class Counter:
         world.call("countio.Counter.count")
         self._check()
         self._update()
-        self._count += self._ctr  # common_hal_countio_counter_get_count
+        self._count = _mp_int(self._count + self._ctr)  # common_hal_countio_counter_get_count
         self._ctr = 0
         return self._count
 
@@ -102,7 +111,7 @@ class Counter:
         self._check()
         self._update()
         self._ctr = 0
-        self._count = value
+        self._count = _mp_int(value)
 
     def reset(self):
         world.call("countio.Counter.reset")

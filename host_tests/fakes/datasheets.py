@@ -251,6 +251,13 @@ ROWS = {
         "PWM_DIV_B_RISING on pwm_get_default_config() (TOP 0xFFFF), and the wrap "
         "IRQ adds 65536 to the software count; reading count adds CTR, zeroes it",
     ),
+    "cp.countio_bits": (
+        32,
+        "CircuitPython ports/raspberrypi/common-hal/countio/Counter.h: the count is an "
+        "mp_int_t (py/mpconfig.h: intptr_t, 32 bits on the RP2040's Cortex-M0+), to which the "
+        "wrap IRQ adds 65536 and a read adds CTR; the getter makes an int of it (signed: past "
+        "2**31 - 1 it reads negative, past 2**32 small again)",
+    ),
     "cp.cpu_set_s": (
         10 * MS,
         "CircuitPython ports/raspberrypi/common-hal/microcontroller/"

@@ -9,19 +9,21 @@ PCLK1, doubled when the APB1 divider is not 1 (timer_get_source_freq; RM0090 6.2
 by default. CK_INT is a train of edges whose phase is drawn afresh at each clock change. A
 timer's counter advances at every PSC + 1 of those edges (PSC taken at an update event: UG, or
 the counter's wrap).
-An OC_ACTIVE channel raises its pin at the counter edge where CNT becomes the compare value: that
-is the world's TRIGGER (world.fire at that time, the counting clock in phase with the counter).
+An OC_TIMING channel with a callback interrupts at each counter edge where CNT becomes its compare
+value (once a period). An OC_ACTIVE channel raises its pin at the counter edge where CNT becomes
+the compare value: that is the world's TRIGGER (world.fire at that time, the counting clock in
+phase with the counter).
 An IC channel takes its pin at every CK_INT edge (no filter: RM0090's sampling at f_DTS), and an
 edge found there reaches the capture a fixed number of CK_INT edges later, where CCRx takes the
-counter as it stands: every detected edge overwrites CCRx (the shot's captures are taken again
-when TRIGGER falls, which ends a latched STOP: world.front "latched"). The channel's interrupt
-runs the Python callback (with the timer, as MicroPython's timer_irq_handler does) a hard-IRQ
-latency after the capture that set the flag; captures that land before it has run are folded
-into that one call. Time only moves by calls into the fakes, so interrupts that fell due are run
-at the next call into this module (the board reads nothing in between that would tell the
-difference), and a Ctrl-C injected at a call made inside a callback is raised once the callback
-has returned, in the main code, as MicroPython raises it. No count is ever computed from the
-distance.
+counter as it stands: every detected edge overwrites CCRx (the shot's captures are taken again when
+TRIGGER falls, which ends a latched STOP: world.front "latched"). The channel's interrupt runs the
+Python callback (with the timer, as MicroPython's timer_irq_handler does) a hard-IRQ latency after
+the capture that set the flag; captures that land before it has run are folded into that one call.
+Time only moves by calls into the fakes, so interrupts that fell due are run at the next call into
+any fake (world.after_call), before the board reads what they set; a test that moves world.now
+itself runs them with _sync(). A Ctrl-C injected at a call made inside a callback is raised once
+the callback has returned, in the main code, as MicroPython raises it. No count is ever computed
+from the distance.
 
 Test helpers (not pyb's): _reset(), freq_sets (every pyb.freq(x) made, with its arguments),
 _refuse_next_freq, _sync() (run what fell due, before a test reads the world)."""
@@ -90,6 +92,9 @@ def _sync():
         t, _, run = due[0]
         run(t)
     raise AssertionError("fake pyb: events without end")
+
+
+world.after_call.append(_sync)  # interrupts run as time passes, not only at calls into pyb
 
 
 def _buses():
@@ -342,7 +347,9 @@ class Timer:
             ch._arm(compare or 0)
         elif mode == Timer.IC:
             ch._captures = []
-        elif mode not in (Timer.OC_TIMING, Timer.OC_INACTIVE, Timer.OC_TOGGLE):
+        elif mode == Timer.OC_TIMING:
+            ch._ccr = (compare or 0) & self._mask  # no pin: only CCxIF at each match
+        elif mode not in (Timer.OC_INACTIVE, Timer.OC_TOGGLE):
             raise NotImplementedError("fake: channel mode %r" % mode)
         return ch
 
@@ -380,7 +387,7 @@ class TimerChannel:
         self.timer = timer
         self.channel = channel
         self.mode = mode
-        self.callback = callback
+        self._callback = callback
         self.irq_enabled = callback is not None
         self.polarity = Timer.RISING if polarity is None else polarity
         self.armed = False
@@ -389,6 +396,7 @@ class TimerChannel:
         self._ccr = 0
         self._captures = []  # (time, value): CCRx as each capture left it
         self._cleared = None  # when the interrupt last cleared CCxIF
+        self._matched = world.now  # OC_TIMING: compare matches are looked for after this
         self._shot = None  # (the shot, the CK_INT train, the captures before it)
 
     def _drive(self, level, t):
@@ -415,6 +423,10 @@ class TimerChannel:
         if self.mode == Timer.OC_ACTIVE and self.armed:
             t = self.timer._when_count(self._ccr, max(since, self._armed_at))
             return t, lambda t, ch=self: self.timer._fire(ch, t)
+        if self.mode == Timer.OC_TIMING and self.irq_enabled:
+            # CCxIF at each CK_INT edge where CNT becomes CCRx (RM0090 18.3.8): once a period.
+            t = self.timer._when_count(self._ccr, max(since, self._matched))
+            return t + PART["micropython.irq_s"], lambda t_irq, m=t: self._match(m, t_irq)
         if self.mode == Timer.IC and self.irq_enabled:
             flagged = [c for c in self._captures if self._cleared is None or c[0] > self._cleared]
             if flagged:
@@ -451,15 +463,20 @@ class TimerChannel:
                 v = value
         return v
 
+    def _match(self, t_match, t):
+        # The compare match's interrupt: the next match is a whole period after this one.
+        self._matched = t_match
+        self._interrupt(t)
+
     def _interrupt(self, t):
         # timer_irq_handler: CCxIF cleared, then the callback with the timer (a hard IRQ).
         self._cleared = t
         self.timer._t_synced = t
-        if self.callback is None:
+        if self._callback is None:
             return
         _irq.update({"in": True, "now": t, "pending": None})
         try:
-            self.callback(self.timer)
+            self._callback(self.timer)
         except Exception as e:  # MicroPython prints it and turns this interrupt off
             print("uncaught exception in Timer(%d) channel %d interrupt handler: %r"
                   % (self.timer.id, self.channel, e))  # fmt: skip
@@ -485,4 +502,14 @@ class TimerChannel:
             self._arm(value)
         else:
             self._ccr = value & self.timer._mask
+            self._matched = world.now  # a match is looked for from the new value on
+        return None
+
+    def callback(self, fun, /):
+        # pyb_timer_channel_callback: None disables the channel's interrupt; a function is
+        # kept and the interrupt enabled, its pending flag (CCxIF) cleared first.
+        _call("pyb.TimerChannel.callback")
+        self._callback = fun
+        self.irq_enabled = fun is not None
+        self._cleared = self._matched = world.now
         return None

@@ -137,6 +137,9 @@ class Waveform:
 
 class World:
     def __init__(self):
+        # Run after every call, once its time has passed: what a fake's hardware does on its
+        # own meanwhile (pyb's timer interrupts), whatever the board reads next.
+        self.after_call = []
         self.reset()
 
     def reset(self, distance_um=7_500_000, chip="RP2040", seed=1, fault=None):
@@ -174,10 +177,13 @@ class World:
         # Every call into a fake comes here first: it costs time (the interpreter's call and the
         # bus access), and a test may have it raise KeyboardInterrupt, as Ctrl-C at that call.
         self.calls += 1
+        n = self.calls  # the hooks may make calls of their own (an interrupt's callback)
         self.call_log.append(name)
         self.now += PART["micropython.call_s"] if cost_s is None else cost_s
-        if self.interrupt_at is not None and self.calls == self.interrupt_at:
-            raise KeyboardInterrupt("injected at call %d (%s)" % (self.calls, name))
+        for run in self.after_call:
+            run()
+        if self.interrupt_at is not None and n == self.interrupt_at:
+            raise KeyboardInterrupt("injected at call %d (%s)" % (n, name))
 
     def calls_of(self, measure):
         # How many calls into the fakes one run of measure() makes: its Ctrl-C points.

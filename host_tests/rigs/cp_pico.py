@@ -18,8 +18,9 @@ from rigs import FAULTS, Rig, Si5351Rig, world
 
 HOME_HZ = {"RP2040": 125_000_000, "RP2350": 150_000_000}  # CircuitPython's clk_sys at power-up
 
-# countio's count is extended past its 16-bit counter by CircuitPython (a wrap interrupt), so
-# no distance overflows it within any timeout: "overflow" does not apply. "i2c_gone" only where
+# countio's count is extended past its 16-bit counter by CircuitPython (a wrap interrupt) into a
+# 32-bit mp_int_t, which no distance fills within the rig's timeout: "overflow" does not apply
+# here (a shot read too late to tell is: test_board_circuitpython.py). "i2c_gone" only where
 # there is I2C.
 NO_I2C = tuple(f for f in FAULTS if f not in ("overflow", "i2c_gone"))
 

@@ -3,7 +3,12 @@
 # core modules pulse.py and vernier.py keep their own one-line check, for the micro:bit.
 
 
+LIMIT = 1 << 60  # no quantity in the package's units comes near: 1.2e18 um is 8 AU, fs 19 min
+
+
 def _span(lo, hi):
+    if lo is None and hi is None:
+        return "within 2**60"
     if lo is None:
         return "<= %r" % (hi,)
     if hi is None:
@@ -12,32 +17,49 @@ def _span(lo, hi):
 
 
 def whole(name, value, lo=None, hi=None):
-    # An int (never a bool or a float) within [lo, hi]; returns it.
+    # An int (never a bool or a float) within [lo, hi]; a side left open stops at LIMIT.
     if (isinstance(value, bool) or not isinstance(value, int)
-            or (lo is not None and value < lo) or (hi is not None and value > hi)):  # fmt: skip
-        raise ValueError("%s must be an int %s, got %r" % (name, _span(lo, hi), value))
+            or not _within(value, lo, hi)):  # fmt: skip
+        raise ValueError("%s must be an int %s, got %r" % (name, _say(value, lo, hi), value))
     return value
 
 
 def real(name, value, lo=None, hi=None, above=False):
     # A finite number (int or float, numpy's too; never a str or a bool) within [lo, hi], or
-    # above lo (above=True); returns it.
+    # above lo (above=True); a side left open stops at LIMIT. Returns it.
     try:
         finite = not isinstance(value, (str, bytes, bool)) and value - value == 0
     except TypeError:
         finite = False
-    if (not finite or (lo is not None and (value <= lo if above else value < lo))
-            or (hi is not None and value > hi)):  # fmt: skip
-        span = "> %r" % (lo,) if above and hi is None else _span(lo, hi)
+    if not finite or not _within(value, lo, hi) or (above and value == lo):
+        span = _say(value, lo, hi)
+        if above:
+            span = span.replace(">= ", "> ", 1).replace("in [", "in (", 1)
         raise ValueError("%s must be a finite number %s, got %r" % (name, span, value))
     return value
 
 
+def _within(value, lo, hi):
+    return (-LIMIT if lo is None else lo) <= value <= (LIMIT if hi is None else hi)
+
+
+def _say(value, lo, hi):
+    # The range as the caller reads it; LIMIT named only when it is what the value passed.
+    span = _span(lo, hi)
+    try:
+        beyond = (lo is not None or hi is not None) and abs(value) > LIMIT
+    except TypeError:
+        beyond = False
+    return span + " (and within 2**60)" if beyond else span
+
+
 def one_of(name, value, options):
-    if value not in options:
-        raise ValueError("%s must be one of %s, got %r" % (name, ", ".join(map(repr, options)),
-                                                           value))  # fmt: skip
-    return value
+    # One of options, of its type too: 1 is not True, nor 3.0 the 3 of (2, 3, 4).
+    for option in options:
+        if type(option) is type(value) and option == value:
+            return value
+    raise ValueError("%s must be one of %s, got %r" % (name, ", ".join(map(repr, options)),
+                                                       value))  # fmt: skip
 
 
 def items(name, value, least=1):
@@ -46,4 +68,11 @@ def items(name, value, least=1):
         raise ValueError(
             "%s must be a list or tuple of at least %d, got %r" % (name, least, value)
         )
+    return value
+
+
+def flag(name, value):
+    # True or False, never a truthy stand-in (1, "no", None); returns it.
+    if value is not True and value is not False:
+        raise ValueError("%s must be True or False, got %r" % (name, value))
     return value

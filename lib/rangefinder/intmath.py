@@ -3,7 +3,7 @@
 
 def isqrt(n):
     # The integer square root (floor), by Newton's method: a bounded loop.
-    if not isinstance(n, int) or n < 0:
+    if type(n) is not int or n < 0:
         raise ValueError("n must be an int >= 0, got %r" % (n,))
     x = n
     y = (x + 1) // 2

@@ -26,10 +26,11 @@ def count(distance_um, freq_hz, speed_mm_s=SPEED_MM_S):
     return 2 * distance_um * freq_hz // (1000 * speed_mm_s)
 
 
-def positive(name, value):
-    # Whole numbers > 0 only: the measuring path stays in integers.
-    if not isinstance(value, int) or value <= 0:
-        raise ValueError("%s must be an int > 0, got %r" % (name, value))
+def positive(name, v):
+    # Whole numbers > 0 only (an int, never a bool): the measuring path stays in integers. Below
+    # 2**60, as check.LIMIT: no quantity in the package's units comes near.
+    if type(v) is not int or not 0 < v < 1 << 60:
+        raise ValueError("%s must be an int in [1, 2**60), got %r" % (name, v))
 
 
 class Result:
@@ -100,7 +101,7 @@ class Stepper:
     def feed(self, count, actual_hz=None):  # noqa: F811 - the count of a shot, not the model
         if self.done:
             raise ValueError("feed: stepper is done")
-        if not isinstance(count, int) or count < 0:
+        if type(count) is not int or count < 0:
             raise ValueError("count must be an int >= 0, got %r" % (count,))
         f = self.freq_hz if actual_hz is None else actual_hz
         positive("actual_hz", f)

@@ -17,7 +17,7 @@ class Rng:
     # Monte Carlo loops give them) would otherwise start alike (seed 1's first output is 270369:
     # the first gauss() over seeds 1-2000 averaged -0.43 sigma).
     def __init__(self, seed=1):
-        x = seed & 0xFFFFFFFF
+        x = whole("seed", seed, 0, 0xFFFFFFFF)
         x = ((x ^ (x >> 16)) * 0x85EBCA6B) & 0xFFFFFFFF
         x = ((x ^ (x >> 13)) * 0xC2B2AE35) & 0xFFFFFFFF
         self.state = (x ^ (x >> 16)) or 1
@@ -116,6 +116,13 @@ class PulsePort:
     # clock comes from `grid` (None: every whole Hz), a shot takes `polls` polls to come back, and
     # echo=False loses every stop edge. max_count: the counter's width.
     def __init__(self, target, grid=None, polls=2, echo=True, max_count=1 << 32):
+        for need in ("count", "phase"):  # what the two ports ask of it
+            if not callable(getattr(target, need, None)):
+                raise ValueError("target must be a sim.Target, got %r" % (target,))
+        # polls: any number (10**9: a counter that never answers, for the device's timeout).
+        whole("polls", polls, 0)
+        one_of("echo", echo, (True, False))
+        whole("max_count", max_count, 1)
         self.target = target
         self.grid = grid
         self.polls = polls

@@ -22,10 +22,11 @@ AMBIGUOUS = "ambiguous"  # two targets fit (near a window's end), or U_N > 1/2 l
 OUT_OF_WINDOW = "out_of_window"  # none fits: outside the window, or noisier than stated
 
 
-def _check(name, value, lo, hi=None):
-    # An int with lo <= value (< hi): a ValueError naming the parameter and its range otherwise.
-    if not isinstance(value, int) or value < lo or (hi is not None and value >= hi):
-        raise ValueError("%s must be an int in [%d, %s), got %r" % (name, lo, hi or "inf", value))
+def _check(name, value, lo, hi=1 << 60):
+    # An int (never a bool) with lo <= value < hi: else a ValueError naming it and its range. No
+    # quantity in the package's units comes near 2**60 (check.LIMIT).
+    if type(value) is not int or not lo <= value < hi:
+        raise ValueError("%s must be an int in [%d, %d), got %r" % (name, lo, hi, value))
 
 
 def phase(distance_um, freq_hz, speed_mm_s=SPEED_MM_S):

@@ -8,9 +8,7 @@ from .. import pulse
 from ..check import one_of, whole
 from . import calstore
 from .calibration import LAWS, MAX_UM, Calibration
-from .contract import STATUS_NO_ECHO, STATUS_STOP_STUCK, TimeoutError
-
-MAX_SHOTS = 100_000  # TODO(lead): the pulsed path's stated maximum
+from .contract import STATUS_NO_ECHO, STATUS_STOP_STUCK, TimeoutError, _check_average
 
 
 class Calibrating:
@@ -30,7 +28,11 @@ class Calibrating:
             raise ValueError("calibrate needs f0_hz (pulse) or freqs_hz (phase), or both")
         if jitter is not None:
             one_of("jitter", jitter, LAWS)
+        whole("sigma_um", sigma_um, 1, MAX_UM)
+        from ..pulsed.jitter import MAX_SHOTS  # checked even where no jitter is found
+
         whole("shots", shots, 1, MAX_SHOTS)
+        _check_average(average)
         new = self._calibration or Calibration()  # a lost one is calibrated afresh
         if f0_hz is not None:
             new = self._delay(new.replace(delay_um=None), known_um, f0_hz, sigma_um, method,

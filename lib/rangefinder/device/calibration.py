@@ -76,6 +76,7 @@ class Calibration:
     def phase_offset_mdeg(self, freq_hz):
         # The offset at freq_hz; None when no frequency has one. Offsets differ from one
         # frequency to the next: with some calibrated, one missing is an error, never zero.
+        whole("freq_hz", freq_hz, 1, MAX_FREQ_HZ)
         if not self.phase_mdeg:
             return None
         for f, off in self.phase_mdeg:
@@ -153,6 +154,10 @@ class Calibrated:
     # never below 0, and the uncertainties add (GUM, uncorrelated). The raw result's other fields
     # (method, status, shots, steps, the jitter's) read through.
     def __init__(self, raw, delay_um):
+        for need in ("lo_um", "hi_um", "distance_um", "u_um"):
+            if not isinstance(getattr(raw, need, None), int):
+                raise ValueError("r must be a pulsed result (with lo_um, hi_um, distance_um and"
+                                 " u_um), got %r" % (raw,))  # fmt: skip
         lo, hi, mid, u = delay_um
         self.raw = raw
         self.lo_um = max(0, raw.lo_um - hi)

@@ -16,6 +16,10 @@
 #                                    home, outputs off. Called after every measurement
 #   grid                             the frequencies it can make (see pulsed/grids.py), or None
 #   max_count                        pulse ports: counts at or above this have overflowed
+#   _held_by                         set by the device layer, not the board: the Rangefinder whose
+#                                    measurement or shot holds the port, None when free (one at a
+#                                    time on a port, whichever Rangefinder asks): a port must take
+#                                    attributes
 #
 # Order of operations of a measurement (shots.py): set the clock, wait settle_ms, fire, poll until
 # a value or the timeout, disarm; repeat `average` times and take the median count (or the

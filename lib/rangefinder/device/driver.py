@@ -52,6 +52,10 @@ class Rangefinder(Calibrating, Phases, Stepping, Shots):
         top = self._top_hz()  # and the grid checked
         self.f0_hz = min(top or 50_000_000, 100_000_000) if f0_hz is None else f0_hz
         self.sigma_um = sigma_um
+        for name, fn in (("ticks_ms", ticks_ms), ("ticks_diff", ticks_diff),
+                         ("sleep_ms", sleep_ms)):  # fmt: skip
+            if fn is not None and not callable(fn):
+                raise ValueError("%s must be a function or None (time's), got %r" % (name, fn))
         self.ticks_ms = ticks_ms or ticks.ticks_ms
         self.ticks_diff = ticks_diff or ticks.ticks_diff
         self.sleep_ms = sleep_ms or ticks.sleep_ms

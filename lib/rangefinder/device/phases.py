@@ -4,7 +4,7 @@
 # phase path (rangefinder.phase) is loaded by calibrate(freqs_hz=...) alone.
 
 from .. import vernier
-from ..check import items, whole
+from ..check import flag, items, whole
 from ..intmath import isqrt
 from .calibration import MAX_FREQ_HZ, MAX_PHASES
 from .contract import STATUS_NO_ECHO, STATUS_UNCALIBRATED, Failed, TimeoutError, _check_average
@@ -32,10 +32,13 @@ class Phases:
         if not isinstance(freqs_hz, (list, tuple)) or not 1 <= len(freqs_hz) <= MAX_PHASES:
             raise ValueError("freqs_hz must name 1 to %d frequencies, got %r"
                              % (MAX_PHASES, freqs_hz))  # fmt: skip
+        for f in freqs_hz:
+            whole("freqs_hz (Hz)", f, 1, MAX_FREQ_HZ)
         port = self.phase_port
         if port is None:
             raise ValueError("this Rangefinder has no phase_port")
         _check_average(average)
+        flag("raise_timeout", raise_timeout)
         cal = self._calibration_for(calibration)
         if cal is None:
             r = Failed("phase", STATUS_UNCALIBRATED, [])

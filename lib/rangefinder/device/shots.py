@@ -29,10 +29,19 @@ class Shots:
 
     def start(self, freq_hz, port=None):
         pulse.positive("freq_hz", freq_hz)
-        port = port or self.pulse_port or self.phase_port
-        if self._pending is not None:
-            self._abandon()  # a shot started and never read: it is over now
+        self._not_measuring()  # its shots are the measurement's: one more would be fed to it
+        return self._start(freq_hz, port or self.pulse_port or self.phase_port)
+
+    def _start(self, freq_hz, port):
+        self._hold(port)
         try:
+            p = self._pending
+            if p is not None:  # a shot started and never read: over now
+                try:
+                    self._abandon()
+                finally:
+                    if p.port is not port:  # on another port: idle and free again
+                        self._free(p.port)
             actual_hz = port.set_clock(freq_hz)
             pulse.positive("actual_hz", actual_hz)
             settle_ms = getattr(port, "settle_ms", 0)
@@ -69,10 +78,35 @@ class Shots:
         return Shot(p.reading, p.actual_hz)
 
     def _over(self, port):
-        # The shot is over: disarmed; and a shot on its own is a measurement: idled too.
-        self._abandon()
-        if not self._measuring:
+        # The shot is over: disarmed; and a shot on its own is a measurement: the port idled
+        # and freed too.
+        try:
+            self._abandon()
+        finally:
+            if not self._measuring:
+                self._free(port)
+
+    def _not_measuring(self):
+        if self._measuring:
+            raise ValueError(
+                "a measurement is already under way on this Rangefinder: one at a time"
+            )
+
+    def _hold(self, port):
+        # The port is this Rangefinder's from the first shot of a measurement (or a shot on its
+        # own) to its end: another's shots in between would be fed to it. The guard lives on the
+        # port (port._held_by), so it holds across Rangefinders; refused, never interleaved.
+        if getattr(port, "_held_by", None) not in (None, self):
+            raise ValueError("the port is in use by another Rangefinder: one at a time")
+        port._held_by = self
+
+    def _free(self, port):
+        # The measurement is over: the port idle, then free for any Rangefinder.
+        try:
             _after(port, "idle")
+        finally:
+            if port._held_by is self:
+                port._held_by = None
 
     def _abandon(self):
         # The shot under way, if any, is over: the port disarmed (TRIGGER low, nothing counting).
@@ -88,7 +122,7 @@ class Shots:
         readings = []
         actual_hz = None
         for _ in range(average):
-            actual_hz = self.start(freq_hz, port)
+            actual_hz = self._start(freq_hz, port)
             while not self.ready():
                 yield
             reading, _ = self.result()
@@ -98,13 +132,12 @@ class Shots:
         return readings, actual_hz
 
     def _guarded(self, port, steps):
-        # One measurement at a time, and afterwards (also on an error or Ctrl-C) the shot under
-        # way disarmed and the port idle: its clocks home, its outputs off. Two measurements at
-        # once on one Rangefinder would feed each other's shots: refused.
-        if self._measuring:
-            raise ValueError(
-                "a measurement is already under way on this Rangefinder: one at a time"
-            )
+        # One measurement at a time, on the Rangefinder and on the port, and afterwards (also on
+        # an error, Ctrl-C, a closed generator or a cancelled task) the shot under way disarmed,
+        # the port idle (its clocks home, its outputs off) and free. Two measurements at once
+        # would feed each other's shots: refused.
+        self._not_measuring()
+        self._hold(port)
         self._measuring += 1
         try:
             return (yield from steps)
@@ -113,7 +146,7 @@ class Shots:
             try:
                 self._abandon()
             finally:
-                _after(port, "idle")
+                self._free(port)
 
     def _drive(self, steps):
         # Run a measurement's generator to its end and return what it returns; on anything else

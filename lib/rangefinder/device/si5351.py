@@ -22,8 +22,7 @@ def settings(freq_hz, xtal_hz=25_000_000):
     # (a, b, c, d, r) with xtal * (a + b/c) / (d * r) == freq_hz exactly, or None. The crystal:
     # 10..40 MHz (AN619: 25 or 27 MHz crystals, a 10..40 MHz clock on CLKIN).
     whole("xtal_hz", xtal_hz, 10_000_000, 40_000_000)
-    if not 2_500 <= freq_hz <= 150_000_000:
-        raise ValueError("freq_hz must be in [2500, 150000000], got %r" % (freq_hz,))
+    whole("freq_hz", freq_hz, 2_500, 150_000_000)
     for rdiv in range(8):
         r = 1 << rdiv
         if freq_hz * r < 500_000:  # the MultiSynth output itself stays >= 500 kHz
@@ -51,8 +50,8 @@ class Grid:
     # About three whole-Hz frequencies in four have exact settings, so neither looks far.
     def __init__(self, xtal_hz=25_000_000, min_hz=2_500, max_hz=150_000_000, span=3, reach=2000):
         whole("xtal_hz", xtal_hz, 10_000_000, 40_000_000)
-        whole("min_hz", min_hz, 1)
-        whole("max_hz", max_hz, min_hz)
+        whole("min_hz", min_hz, 1, 150_000_000)  # the chip's whole-Hz top: no more is made
+        whole("max_hz", max_hz, min_hz, 150_000_000)
         whole("span", span, 1, 1000)
         whole("reach", reach, 1, 1_000_000)
         self.xtal_hz = xtal_hz
@@ -139,19 +138,22 @@ class Si5351:
     # multiplier changed, after its MultiSynth and before its outputs are used (the data sheet's
     # Figure 10 order), and gives no valid clock until it has locked again: settle_ms is the
     # time still to wait for that, 0 when no reset is under way (it counts on the device
-    # layer's ms ticks, so a wait cut short by Ctrl-C is still owed the next time).
+    # layer's ms ticks, so a wait cut short by Ctrl-C is still owed the next time). A chip lost
+    # on the bus is an OSError saying what was being done, its errno kept as args[0].
     def __init__(self, i2c, address=0x60, xtal_hz=25_000_000):
+        if not callable(getattr(i2c, "writeto_mem", None)):
+            raise ValueError("i2c must have writeto_mem() (machine.I2C), got %r" % (i2c,))
         self.i2c = i2c
-        self.address = address
-        self.xtal_hz = xtal_hz
+        self.address = whole("address", address, 0x08, 0x77)  # 7-bit, the reserved ones out
+        self.xtal_hz = whole("xtal_hz", xtal_hz, 10_000_000, 40_000_000)
         self.freqs_hz = [None, None, None]
         self._regs = {}  # first register of a block -> the bytes the chip holds there
         self._reset_ms = None  # ticks of the last PLL reset, until it has relocked
         try:
             self._put(3, b"\xff")  # all outputs off
         except OSError as e:
-            msg = "Si5351 at 0x%02x did not answer on I2C: check wiring (%r)" % (address, e)
-            raise OSError(msg) from e
+            what = "Si5351 at 0x%02x did not answer on I2C: check wiring" % address
+            raise _lost(e, what) from None
 
     def _write(self, reg, data):
         try:
@@ -159,6 +161,9 @@ class Si5351:
         except OSError:
             self._regs = {}
             raise
+
+    def _gone(self, e, doing):
+        return _lost(e, "Si5351 at 0x%02x stopped answering during %s" % (self.address, doing))
 
     def _put(self, reg, data):
         # Write a block unless the chip holds it already; unknown until the write is through.
@@ -169,11 +174,18 @@ class Si5351:
         self._regs[reg] = data
 
     def set_freq(self, output, freq_hz):
-        if output not in (0, 1, 2):
-            raise ValueError("output must be 0, 1 or 2, got %r" % (output,))
+        whole("output", output, 0, 2)
         made = settings(freq_hz, self.xtal_hz)
         if made is None:
             raise ValueError("the Si5351 cannot make exactly %d Hz" % freq_hz)
+        try:
+            self._program(output, made)
+        except OSError as e:
+            raise self._gone(e, "set_freq(%d, %d Hz)" % (output, freq_hz)) from None
+        self.freqs_hz[output] = freq_hz
+        return freq_hz
+
+    def _program(self, output, made):
         a, b, c, d, r = made
         pll = 0 if output == 0 else 1
         ms = bytearray(_params(*encode(d, 0, 1)))
@@ -189,8 +201,6 @@ class Si5351:
             self._reset_ms = _ticks()  # at most a write (~0.1 ms) before the reset itself
             self._write(177, bytes([0x20 << (2 * pll)]))  # reset that PLL
             self._regs[base] = mult
-        self.freqs_hz[output] = freq_hz
-        return freq_hz
 
     @property
     def settle_ms(self):
@@ -218,5 +228,17 @@ class Si5351:
         # written when register 3 is that already, so turning all off when off is free.
         mask = 0xFF
         for n in outputs:
-            mask &= ~(1 << n)
-        self._put(3, bytes([mask]))
+            mask &= ~(1 << whole("outputs", n, 0, 2))
+        try:
+            self._put(3, bytes([mask]))
+        except OSError as e:
+            raise self._gone(e, "enable(%s)" % ", ".join("%d" % n for n in outputs)) from None
+
+
+def _lost(e, what):
+    # A bus error with what was being done: the errno stays args[0] (e.errno, on CPython as on
+    # MicroPython, where OSError(5) holds it only there), the error itself appended otherwise.
+    # Raised "from None": the errno and the words say it all, and MicroPython warns at "from e"
+    # (it cannot chain exceptions).
+    code = e.args[0] if e.args and isinstance(e.args[0], int) else None
+    return OSError(code, what if code is not None else "%s (%s)" % (what, e))

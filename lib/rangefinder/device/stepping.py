@@ -4,6 +4,7 @@
 # (shots.py).
 
 from .. import pulse
+from ..check import flag
 from ..pulsed import grids
 from ..pulsed.methods import Settings
 from .contract import (
@@ -50,6 +51,8 @@ class Stepping:
         if port is None:
             raise ValueError("this Rangefinder has no pulse_port")
         _check_average(average)
+        flag("raise_timeout", raise_timeout)
+        flag("raise_uncalibrated", raise_uncalibrated)
         if shots is not None and average != 1:
             raise ValueError("average must be 1 with shots: each shot is one dithered reading")
         cal = self._calibration_for(calibration)
@@ -60,7 +63,8 @@ class Stepping:
         asked = Settings(self.f0_hz if f0_hz is None else f0_hz,
                          self.sigma_um if bisection and sigma_um is None else sigma_um, method,
                          gap_hz, port.grid if bisection else None, self.speed_mm_s,
-                         jitter_ps or 0, jitter or "uniform", shots)  # fmt: skip
+                         0 if jitter_ps is None else jitter_ps,
+                         "uniform" if jitter is None else jitter, shots)  # fmt: skip
         s = asked.stepper()
         if cal is None:
             r = Failed(s.method, STATUS_UNCALIBRATED, [])

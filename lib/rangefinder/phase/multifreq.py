@@ -20,7 +20,11 @@ from ..intmath import _gcd as gcd
 from ..intmath import isqrt
 from ..vernier import AMBIGUOUS, OK, OUT_OF_WINDOW, SPEED_MM_S, TURN, _check
 
-MAX_CANDIDATES = 100_000  # values of the finest integer per window, at most
+# The most values of the finest integer per window, and the most frequencies: each candidate
+# costs one residual per frequency, so 100 000 of 8 take 0.9 s of CPython (ToF cameras and
+# gum.plan_frequencies use 2 to 4 frequencies).
+MAX_CANDIDATES = 100_000
+MAX_FREQUENCIES = 8
 # The runner-up within GAP_MU2 thousandths of u^2 of the best is ambiguous: 6 u^2 for three or
 # more frequencies; 0.5 u^2 for two, whose one free residual leaves good readings that close at
 # U_N near 1/2 (the false alarms of make bench stay under 0.5 % so).
@@ -40,8 +44,9 @@ class Joint:
 
 
 def _points(points):
-    if not isinstance(points, (list, tuple)) or len(points) < 2:
-        raise ValueError("points must hold at least two (f_hz, p_mdeg), got %r" % (points,))
+    if not isinstance(points, (list, tuple)) or not 2 <= len(points) <= MAX_FREQUENCIES:
+        raise ValueError("points must hold 2 to %d (f_hz, p_mdeg), got %r"
+                         % (MAX_FREQUENCIES, points))  # fmt: skip
     for point in points:
         if not isinstance(point, tuple) or len(point) != 2:
             raise ValueError("points must be (f_hz, p_mdeg) pairs, got %r" % (point,))

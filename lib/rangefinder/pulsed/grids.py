@@ -26,15 +26,25 @@ from .. import pulse
 from ..check import whole
 from ..pulse import SPEED_MM_S, positive
 
+# The most counts nearest_edge looks at per split: 2000 is T f_max for a target 2 km away on a
+# 150 MHz set (the Si5351's top), about 20 ms of CPython. A farther target or a faster set has
+# more counts with an edge inside: it looks at the highest 2000, whose frequencies are the set's
+# highest and whose edges lie closest together.
+MAX_COUNTS = 2000
+# The most (source, divider) pairs a Divided set works through: 1 000 000, 0.3 s of CPython.
+MAX_PAIRS = 1_000_000
+
 
 def _interval(iv):
     # (a, b, c, d): a/b <= T < c/d, ints, b > 0 and d >= 0 (d = 0: no upper end yet).
     if not isinstance(iv, tuple) or len(iv) != 4:
         raise ValueError("iv must be a tuple (a, b, c, d) of ints, got %r" % (iv,))
-    whole("iv[0]", iv[0], 0)
-    whole("iv[1]", iv[1], 1)
-    whole("iv[2]", iv[2], 1)
-    whole("iv[3]", iv[3], 1)
+    for i, least in enumerate((0, 1, 1, 1)):  # a stepper's rationals: of any size, not LIMIT's
+        v = iv[i]
+        if isinstance(v, bool) or not isinstance(v, int) or v < least:
+            raise ValueError("iv[%d] must be an int >= %d, got %r" % (i, least, v))
+    if iv[0] * iv[3] >= iv[2] * iv[1]:
+        raise ValueError("iv must hold a/b < c/d, got %r" % (iv,))
     return iv
 
 
@@ -43,7 +53,8 @@ def nearest_edge(iv, min_hz, max_hz, neighbours):
     # a/b <= T < c/d, strictly inside. For one j, |j/f - t| grows as f moves away from j/t on
     # either side, so the set's neighbours of j/t (neighbours(x) for x = floor(j/t)) hold the
     # best f for that j, and looking at every j that can have an edge inside finds the best of
-    # the whole set. Returns (f, counts looked at); f is None if no edge of the set is inside.
+    # the whole set (of the highest MAX_COUNTS j where more can). Returns (f, counts looked at);
+    # f is None if no edge of the set is inside.
     a, b, c, d = _interval(iv)
     whole("min_hz", min_hz, 1)
     whole("max_hz", max_hz, min_hz)
@@ -51,13 +62,14 @@ def nearest_edge(iv, min_hz, max_hz, neighbours):
     best = None
     j_lo = a * min_hz // b + 1  # j/f > a/b needs j > a*min_hz/b
     j_hi = -(-c * max_hz // d) - 1  # j/f < c/d needs j < c*max_hz/d
-    for j in range(max(1, j_lo), j_hi + 1):
+    j_lo = max(1, j_lo, j_hi + 1 - MAX_COUNTS)
+    for j in range(j_lo, j_hi + 1):
         for f in neighbours(j * bd2 // m):
             if j * b > a * f and j * d < c * f:
                 err = abs(j * bd2 - m * f)  # |j/f - t| * bd2 * f
                 if best is None or err * best[0] < best[1] * f:
                     best = (f, err)
-    return (None if best is None else best[0]), max(0, j_hi + 1 - max(1, j_lo))
+    return (None if best is None else best[0]), max(0, j_hi + 1 - j_lo)
 
 
 def _member(grid, name):
@@ -119,7 +131,7 @@ class Continuous:
     # aim is looked at).
     def __init__(self, min_hz=1, max_hz=None):
         positive("min_hz", min_hz)
-        if max_hz is not None and (not isinstance(max_hz, int) or max_hz < min_hz):
+        if max_hz is not None and (type(max_hz) is not int or max_hz < min_hz):
             raise ValueError("max_hz must be an int >= min_hz = %r, got %r" % (min_hz, max_hz))
         self.min_hz = min_hz
         self.max_hz = max_hz
@@ -160,7 +172,7 @@ class Table:
     # searches the whole set.
     def __init__(self, freqs_hz, span=4):
         self.freqs_hz = sorted(set(freqs_hz))
-        if not self.freqs_hz or not all(isinstance(f, int) and f > 0 for f in self.freqs_hz):
+        if not self.freqs_hz or not all(type(f) is int and f > 0 for f in self.freqs_hz):
             raise ValueError("freqs_hz must hold at least one frequency, all ints > 0")
         positive("span", span)
         self.top_hz = self.freqs_hz[-1]
@@ -224,8 +236,11 @@ class Divided(Table):
             whole("max_hz", max_hz, min_hz)
         self.sources_hz = set(sources_hz)
         self.dividers = sorted(set(dividers))
-        if not self.dividers or not all(isinstance(k, int) and k > 0 for k in self.dividers):
+        if not self.dividers or not all(type(k) is int and k > 0 for k in self.dividers):
             raise ValueError("dividers must hold at least one divider, all ints > 0")
+        if len(self.sources_hz) * len(self.dividers) > MAX_PAIRS:
+            raise ValueError("sources_hz and dividers must make at most %d pairs, got %d x %d"
+                             % (MAX_PAIRS, len(self.sources_hz), len(self.dividers)))  # fmt: skip
         freqs = []
         for src in self.sources_hz:
             positive("sources_hz", src)
@@ -252,7 +267,9 @@ def rp2040_pll(divider=1, min_hz=1, max_hz=200_000_000, xtal_hz=12_000_000, sm_d
     # clock divider k in 1..sm_dividers (a PIO state machine's CLKDIV; a fractional one dithers).
     # setting(f) gives (f_sys, divider * k).
     whole("divider", divider, 1, 1000)
-    whole("sm_dividers", sm_dividers, 1, 65536)  # CLKDIV's integer part
+    # CLKDIV's integer part goes to 65536, but 1024 (47 kHz from a 48 MHz system clock) keeps the
+    # set within MAX_PAIRS: up to 850 system clocks, each by every divider (0.3 s of CPython).
+    whole("sm_dividers", sm_dividers, 1, 1024)
     whole("min_hz", min_hz, 1)
     whole("max_hz", max_hz, min_hz)
     sys_hz = rp2040_sys_hz(sys_min_hz, sys_max_hz, xtal_hz)

@@ -36,6 +36,15 @@ _PDF = (26145, 25942, 25341, 24370, 23073, 21506, 19735, 17829, 15858, 13886, 11
         8488, 6982, 5654, 4508, 3538, 2734, 2080, 1558, 1149, 834, 596, 419, 290, 198, 133, 88,
         57, 37, 23, 14, 9)  # fmt: skip
 _SQRT_2PI = 164274  # sqrt(2 pi) * 2**16
+# The most shots of a run (shots=): 200 make +-300 ps into 3 mm; 1000, 1.4 mm, where a real
+# target's drift outweighs more. A run of 1000 costs 0.05 s of CPython on every whole Hz, about
+# 1 s on the Si5351's set (its split searches the set at every shot).
+MAX_SHOTS = 1000
+# The most edges of a Spread sweep and shots at each: 16 and 32 (the calibration's) measure J to
+# about 12 %; 64 of each take 8 times the shots. Up to 8 sweeps of edges * per_edge shots: 32 768
+# at most, 0.5 s of CPython.
+MAX_EDGES = 64
+MAX_PER_EDGE = 64
 
 
 def _table(table, x, s, end):
@@ -119,7 +128,7 @@ DONE = "done"  # result is set (done is True); feed raises
 
 class Bisection(grids.Bisection):
     # The bisection with the jitter stated: jitter_ps = J, jitter "uniform" or "gauss", shots = the
-    # most shots to take in all (None: no limit but the bisection's own, and no dither). With
+    # most shots to take in all, up to MAX_SHOTS (None: the bisection's own limit, no dither). With
     # jitter_ps = 0 it is grids.Bisection, shot for shot.
     #
     # A state machine (h11's shape). phase starts at BISECT; once the bisection is over it moves
@@ -135,7 +144,7 @@ class Bisection(grids.Bisection):
         one_of("jitter", jitter, (UNIFORM, GAUSS))
         whole("jitter_ps", jitter_ps, 0)
         if shots is not None:
-            whole("shots", shots, 1)
+            whole("shots", shots, 1, MAX_SHOTS)
         self.jitter_ps = jitter_ps
         self.jitter = jitter
         self.max_shots = shots
@@ -261,8 +270,8 @@ class Spread:
         one_of("jitter", jitter, (UNIFORM, GAUSS))
         for name, v in (("center_fs", center_fs), ("span_fs", span_fs), ("f0_hz", f0_hz)):
             whole(name, v, 1)
-        whole("edges", edges, 3)
-        whole("per_edge", per_edge, 1)
+        whole("edges", edges, 3, MAX_EDGES)
+        whole("per_edge", per_edge, 1, MAX_PER_EDGE)
         self.f0_hz, self.grid, self.jitter = f0_hz, grid, jitter
         self.edges, self.per_edge = edges, per_edge
         self.center_fs, self.span_fs = center_fs, span_fs
@@ -299,8 +308,7 @@ class Spread:
     def feed(self, count, actual_hz=None):
         if self.done:
             raise ValueError("feed: the sweep is done")
-        if not isinstance(count, int) or count < 0:
-            raise ValueError("count must be an int >= 0, got %r" % (count,))
+        whole("count", count, 0)
         i = self._shot // self.per_edge
         if actual_hz is not None and actual_hz != self._plan_edges[i][1][1]:
             raise ValueError("actual_hz must be the frequency asked, %d Hz, got %r"

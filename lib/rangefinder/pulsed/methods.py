@@ -17,6 +17,9 @@ class Settings:
                  speed_mm_s=SPEED_MM_S, jitter_ps=0, jitter="uniform", shots=None):  # fmt: skip
         if gap_hz is not None:  # only F-inc and F-dec use it; a loop over the methods may pass it
             whole("gap_hz", gap_hz, 1)
+        if sigma_um is not None:  # the bisection's; a loop over the methods may pass it too
+            whole("sigma_um", sigma_um, 1)
+        whole("jitter_ps", jitter_ps, 0)  # here: False or 0.0 would pass for no jitter below
         if method != "bisection":
             given = (("grid", grid, None), ("jitter_ps", jitter_ps, 0),
                      ("jitter", jitter, "uniform"), ("shots", shots, None))  # fmt: skip

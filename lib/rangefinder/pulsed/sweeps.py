@@ -2,21 +2,29 @@
 # shot (eqs. 4-7). They share the bisection's small base (pulse.Stepper): every shot narrows the
 # interval [N/f, (N+1)/f), and the result is its exact intersection.
 
+from ..check import whole
 from ..pulse import COARSE, OK, SPEED_MM_S, Stepper, positive
+
+# The most steps of a sweep: eq. (17)'s f0/G reaches 10**8 at 100 MHz and G = 1 Hz, but a sweep
+# whose count has not changed in 10 000 steps (0.1 s of CPython on the simulated board, seconds
+# of shots on a real one) is a gap far too small for its f0: it stops, coarse.
+MAX_STEPS = 10_000
 
 
 class _Sweep(Stepper):
     def __init__(self, f0_hz, gap_hz, speed_mm_s, max_steps):
         positive("f0_hz", f0_hz)
         positive("speed_mm_s", speed_mm_s)
-        if not isinstance(gap_hz, int) or not 0 < gap_hz < f0_hz:
+        if type(gap_hz) is not int or not 0 < gap_hz < f0_hz:
             raise ValueError("gap_hz must be an int in (0, f0_hz=%d), got %r" % (f0_hz, gap_hz))
         self._start(f0_hz, None, speed_mm_s)
         self.f0_hz = f0_hz
         self.gap_hz = gap_hz
-        # Every loop is bounded: eq. (17) is F-inc's worst case for N0 >= 1, and f0/G bounds F-dec.
-        self.max_steps = -(-f0_hz // gap_hz) if max_steps is None else max_steps
-        positive("max_steps", self.max_steps)
+        # Every loop is bounded: eq. (17) is F-inc's worst case for N0 >= 1, and f0/G bounds F-dec;
+        # MAX_STEPS bounds both.
+        if max_steps is None:
+            max_steps = min(-(-f0_hz // gap_hz), MAX_STEPS)
+        self.max_steps = whole("max_steps", max_steps, 1, MAX_STEPS)
 
     def _next(self):
         n0 = self.shots[0][1]

@@ -7,7 +7,7 @@
 
 import math
 
-from ..check import one_of
+from ..check import one_of, whole
 
 C_MM_S = 299792458000  # the speed of light in vacuum, exact
 
@@ -48,7 +48,7 @@ def _one_minus_z(t_c, p_pa, xw):
 
 def _numbers(**values):
     for name, v in values.items():
-        if isinstance(v, (str, bytes)) or v != v * 1:
+        if isinstance(v, (str, bytes, bool)) or v != v * 1:  # True is not 1 degC
             raise ValueError("%s must be a number, got %r" % (name, v))
 
 
@@ -107,8 +107,7 @@ def refractive_index_ppb(
 
 def light_speed_mm_s(n_ppb):
     # c / n with n = 1 + n_ppb * 1e-9, in integers, rounded down.
-    if not isinstance(n_ppb, int) or n_ppb < 0:
-        raise ValueError("n_ppb must be an int >= 0, got %r" % (n_ppb,))
+    whole("n_ppb", n_ppb, 0)
     return C_MM_S * 1_000_000_000 // (1_000_000_000 + n_ppb)
 
 

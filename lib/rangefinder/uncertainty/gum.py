@@ -13,11 +13,22 @@
 
 import math
 
-from ..check import one_of, real
+from ..check import items, one_of, real
 from ..pulsed import grids
 from ..vernier import SPEED_MM_S
 
 C0_MM_S = 299_792_458_000  # the speed of light in vacuum, exact (SI)
+# The largest quantity any input may be (Hz, um, mm/s, degrees, k): its square, as the budgets
+# take them, stays finite in a board's single-precision floats (< 3.4e38); 1e18 Hz, 1e18 um and
+# 1e18 mm/s are far beyond any set-up.
+MAX_QUANTITY = 1e18
+# gross_error_rate: the most frequencies, and the most candidates of a window (multifreq's two
+# limits, repeated: this module does not load the phase path). At the most, 0.5 s of CPython.
+MAX_FREQUENCIES = 8
+MAX_CANDIDATES = 100_000
+# plan_frequencies rates up to 79 sets: the most candidates of each set's window, 5000 (a range
+# of 5 km below a 150 MHz top), keep it under 1 s of CPython.
+MAX_PLAN_WINDOW = 5000
 
 
 class Contribution:
@@ -39,8 +50,7 @@ class Contribution:
 class Budget:
     # The contributions to one quantity, u_c and U = k u_c.
     def __init__(self, quantity, unit, contributions, k):
-        if k <= 0:
-            raise ValueError("k must be > 0, got %r" % (k,))
+        _positive("k", k)
         self.quantity = quantity
         self.unit = unit
         self.contributions = contributions
@@ -56,12 +66,13 @@ class Budget:
 
 
 def _positive(name, value):
-    # A finite number > 0 (floats too, numpy's float32 for the single-precision checks).
-    real(name, value, 0, above=True)
+    # A finite number in (0, MAX_QUANTITY] (floats too, numpy's float32 for the single-precision
+    # checks).
+    real(name, value, 0, MAX_QUANTITY, above=True)
 
 
 def _non_negative(name, value):
-    real(name, value, 0)
+    real(name, value, 0, MAX_QUANTITY)
 
 
 def _common(k, speed_mm_s):
@@ -72,7 +83,7 @@ def _common(k, speed_mm_s):
 def _reference(reference):
     # True (the same instrument), False (none), or a standard uncertainty in um.
     if reference is not True and reference is not False:
-        real("reference (True, False or an uncertainty in um)", reference, 0)
+        real("reference (True, False or an uncertainty in um)", reference, 0, MAX_QUANTITY)
 
 
 # Both budgets take f_hz, df_hz and distance_um first, in that order, and the rest by name. Every
@@ -239,9 +250,12 @@ def plan_pair(
 
     # U_N grows with q = f/df and U_D falls: the largest q with U_N < 0.5, then the smallest q
     # with U_D <= target_U_um. Both searches are binary, so bounded.
+    # f stays within f_max_hz, else within MAX_QUANTITY, what the budgets take.
+    top, f_top = ("f_max_hz", f_max_hz) if f_max_hz is not None else ("MAX_QUANTITY", MAX_QUANTITY)
     q_top = 1 << 40 if f_max_hz is None else int(f_max_hz // df)
+    q_top = min(q_top, int(MAX_QUANTITY // df))
     if q_top < 2:
-        p.reason = "f_max_hz = %d Hz is below 2 df = %d Hz" % (f_max_hz, 2 * df)
+        p.reason = "%s = %d Hz is below 2 df = %d Hz" % (top, f_top, 2 * df)
         return p
     if u_n_at(2) >= 0.5:
         p.reason = "U_N = %.3f >= 0.5 already at f = 2 df = %d Hz: the phases are too noisy" % (
@@ -258,7 +272,7 @@ def plan_pair(
             hi = mid
     q_n = lo
     if u_d(q_n) > target_U_um:
-        limit = "U_N < 0.5" if q_n < q_top else "f_max_hz"
+        limit = "U_N < 0.5" if q_n < q_top else top
         p.reason = (
             "%s allows f <= %d Hz (f/df <= %d, df = %d Hz for a %d um range), where U_D = %.0f um"
             " > %g um wanted: ask for less, a shorter range, or a third frequency"
@@ -301,28 +315,53 @@ def gross_error_rate(freqs_hz, *, u_phase_deg, window_candidates=None):
     # turn, the wrong one wins when sum a_i r_i > sum a_i^2 / 2, r_i = n_i - n_K f_i / f_K
     # the residuals at the truth (noise n), so P = Q(sum a_i^2 / (2 sigma sqrt(sum a_i^2 +
     # (sum a_i f_i / f_K)^2))), for a target anywhere in the window.
-    freqs = sorted(freqs_hz)
-    if len(freqs) < 2:
-        raise ValueError("freqs_hz must hold at least two frequencies, got %r" % (freqs_hz,))
-    for f in freqs:
+    # Its cost is one step per candidate: a window of more than MAX_CANDIDATES (which
+    # resolve_many refuses too) is refused here.
+    items("freqs_hz", freqs_hz, 2)
+    if len(freqs_hz) > MAX_FREQUENCIES:
+        raise ValueError("freqs_hz must hold at most %d frequencies, got %d"
+                         % (MAX_FREQUENCIES, len(freqs_hz)))  # fmt: skip
+    for f in freqs_hz:
         _positive("freqs_hz", f)
     _positive("u_phase_deg", u_phase_deg)
-    if window_candidates is not None:
-        real("window_candidates", window_candidates, 1, 10**7)
+    freqs = sorted(freqs_hz)
+    if window_candidates is None:
+        window_candidates = _window(freqs)
+        if window_candidates > MAX_CANDIDATES:
+            raise ValueError("freqs_hz must make a window of at most %d candidates (f_max over"
+                             " the smallest difference), got %d"
+                             % (MAX_CANDIDATES, window_candidates))  # fmt: skip
+    else:
+        real("window_candidates", window_candidates, 1, MAX_CANDIDATES)
+    return _union(freqs, u_phase_deg / 360.0, window_candidates, 1.0)
+
+
+def _window(freqs):
+    # The values of the finest integer a window holds: f_K / s, s the smallest frequency or
+    # difference of two (freqs ascending), as in multifreq.resolve_many.
+    return freqs[-1] / min(freqs + [b - a for a in freqs for b in freqs if b > a])
+
+
+def _union(freqs, sigma, span, stop):
+    # gross_error_rate's union bound over a window of `span` candidates (freqs ascending, sigma
+    # in turns), at most 1. A target uniform in the window has a wrong candidate delta away
+    # inside it with probability 1 - |delta| / span. It stops once the sum reaches `stop`
+    # (plan_frequencies: a set no better than the best so far).
     f_k = freqs[-1]
-    s = min(freqs + [b - a for a in freqs for b in freqs if b > a])
-    # The window holds f_K / s values of the finest integer; a target uniform in it has a wrong
-    # candidate delta away inside it with probability 1 - |delta| / (f_K / s).
-    span = window_candidates or f_k / s
-    sigma = u_phase_deg / 360.0
+    lower = freqs[:-1]
+    far = (80 * sigma) ** 2  # Q(x) = 0.0 in floats for x > 40: such terms are passed over
     total = 0.0
     for delta in range(1, int(span) + 1):
         inside = 1.0 - delta / span
-        a = [((delta * f / f_k + 0.5) % 1.0) - 0.5 for f in freqs[:-1]]
-        aa = sum(x * x for x in a)
-        cross = sum(x * f / f_k for x, f in zip(a, freqs[:-1]))
-        if aa > 0 and inside > 0:
+        aa = cross = 0.0
+        for f in lower:
+            x = ((delta * f / f_k + 0.5) % 1.0) - 0.5
+            aa += x * x
+            cross += x * f / f_k
+        if aa > 0 and inside > 0 and aa * aa <= far * (aa + cross * cross):
             total += 2 * inside * _q(aa / (2 * sigma * (aa + cross * cross) ** 0.5))  # +- delta
+            if total >= stop:
+                break
     return min(total, 1.0)
 
 
@@ -354,12 +393,18 @@ def plan_frequencies(range_um, target_U_um, grid, *, u_phase_deg, count=3, k=2.0
     if top is None:
         raise ValueError("grid must have a highest frequency (top_hz), got None")
     f_k = grid.near(top)[-1]
+    _positive("grid.top_hz", f_k)
     # A step whose window reaches a little beyond the range; a range shorter than the finest's own
     # half-wavelength needs none so coarse: half the top then.
     step = min(500.0 * speed_mm_s / (range_um * 1.02), f_k / 2)
     freqs = [f_k, _on_grid(grid, f_k - step, f_k)]
     if freqs[1] is None:
         raise ValueError("the grid has no frequency a step of %.0f Hz below %d Hz" % (step, f_k))
+    if _window(sorted(freqs)) > MAX_PLAN_WINDOW:
+        raise ValueError("range_um must be at most about %.0f um below %d Hz, got %r"
+                         % (MAX_PLAN_WINDOW * 500.0 * speed_mm_s / (1.02 * f_k), f_k,
+                            range_um))  # fmt: skip
+    sigma = u_phase_deg / 360.0
     for _ in range(count - 2):
         best = None
         for i in range(1, 40):
@@ -367,7 +412,12 @@ def plan_frequencies(range_um, target_U_um, grid, *, u_phase_deg, count=3, k=2.0
             f = _on_grid(grid, f_k - s_i, f_k)
             if f is None or f in freqs:
                 continue
-            rate = gross_error_rate(freqs + [f], u_phase_deg=u_phase_deg)
+            trial = sorted(freqs + [f])
+            window = _window(trial)
+            if window > MAX_PLAN_WINDOW:
+                continue  # too close to another: a window too long to rate
+            # gross_error_rate, stopped once no better than the best so far.
+            rate = _union(trial, sigma, window, 1.0 if best is None else best[0])
             if best is None or rate < best[0]:
                 best = (rate, f)
         if best is None:
