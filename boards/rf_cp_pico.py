@@ -76,7 +76,7 @@ import digitalio
 import microcontroller
 
 from rangefinder import device
-from rangefinder.check import items, whole
+from rangefinder.check import has, items, whole
 from rangefinder.device import ticks
 from rangefinder.pulsed import grids
 
@@ -111,14 +111,6 @@ def _pin(name, value):
     return value
 
 
-def _needs(name, value, *methods):
-    # An object with these methods (busio.I2C, the Si5351 driver): never a number or None.
-    for m in methods:
-        if not callable(getattr(value, m, None)):
-            raise ValueError("%s must have %s(), got %r" % (name, m, value))
-    return value
-
-
 def _cpu_clocks(name, clocks):
     # CPU clocks the PLL may be set to: 1 or more, each 48 MHz (USB) to 200 MHz.
     for f in items(name, clocks):
@@ -146,7 +138,7 @@ def pll_clocks_hz():
 
 def set_cpu(grid, freq_hz):
     # The CPU clock for grid clock freq_hz; returns the divider to use.
-    _needs("grid", grid, "setting")  # a grids.Divided (clock_grid)
+    has("grid", grid, "setting")  # a grids.Divided (clock_grid)
     cpu, div = grid.setting(freq_hz)
     if microcontroller.cpu.frequency != cpu:
         microcontroller.cpu.frequency = cpu
@@ -233,7 +225,7 @@ class LockedI2C:
     # CircuitPython's: taken in a bounded wait, and given back whatever happens, even when
     # Ctrl-C lands in unlock() itself (then unlocked again, a few tries, before it is raised).
     def __init__(self, i2c):
-        self.i2c = _needs("i2c", i2c, "try_lock", "writeto", "unlock")  # a busio.I2C
+        self.i2c = has("i2c", i2c, "try_lock", "writeto", "unlock")  # a busio.I2C
         self.held = False
 
     def writeto_mem(self, addr, memaddr, buf):
@@ -273,7 +265,7 @@ class Si5351Port(WindowCounter):
     # user's: each half of CLK0 (45 % at worst) must outlast one CPU clock, so the top is 2/5
     # of it, and TOP_HZ for the front's budget.
     def __init__(self, clock, trigger_pin, stop_pin, count_pin):
-        _needs("clock", clock, "set_near", "enable")  # the Si5351 driver
+        has("clock", clock, "set_near", "enable")  # the Si5351 driver
         WindowCounter.__init__(self, trigger_pin, stop_pin, count_pin)
         from rangefinder.device.si5351 import Grid
 

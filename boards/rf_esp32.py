@@ -48,7 +48,7 @@ import esp32
 from machine import I2C, PWM, Pin
 
 from rangefinder import device
-from rangefinder.check import whole
+from rangefinder.check import has, whole
 from rangefinder.device.si5351 import Grid, Si5351
 from rangefinder.pulsed import grids
 
@@ -56,14 +56,6 @@ _MAX = 32767
 TOP_HZ = 33_000_000  # the gated front's 12.6 ns and PCNT's 12.5 ns under 45 % of a period
 SIGMA_LEDC_UM = 8_000_000  # what LEDC's 5 clocks reach: c / (2 * 20 MHz) = 7.5 m wide
 LAST_GPIO = 48  # the ESP32-S3's; the ESP32 has 0..39 (the firmware refuses what it lacks)
-
-
-def _needs(name, value, *methods):
-    # An object with these methods (a machine.Pin, the clock): never a number, a str or None.
-    for m in methods:
-        if not callable(getattr(value, m, None)):
-            raise ValueError("%s must have %s(), got %r" % (name, m, value))
-    return value
 
 
 def ledc_grid(src_hz=80_000_000, width=20, min_hz=1_000_000, max_hz=TOP_HZ):
@@ -95,7 +87,7 @@ class LedcClock:
 
     def __init__(self, pin):
         # No square wave until a measurement.
-        self.pwm = PWM(_needs("pin", pin, "value"), freq=1_000_000, duty_u16=0)
+        self.pwm = PWM(has("pin", pin, "value"), freq=1_000_000, duty_u16=0)
 
     def set_near(self, output, grid, freq_hz):
         whole("output", output, 0, 0)  # one output: LEDC's pin
@@ -112,11 +104,11 @@ class PcntPort:
 
     def __init__(self, clock, trigger, stop, clock_pin, window_pin, unit=0, grid=None):
         # clock: an Si5351 (output 0 is the counting clock) or a LedcClock.
-        self.clock = _needs("clock", clock, "set_near", "enable")
-        self.trigger = _needs("trigger", trigger, "value")
-        self.stop = _needs("stop", stop, "value")
-        _needs("clock_pin", clock_pin, "value")
-        _needs("window_pin", window_pin, "value")
+        self.clock = has("clock", clock, "set_near", "enable")
+        self.trigger = has("trigger", trigger, "value")
+        self.stop = has("stop", stop, "value")
+        has("clock_pin", clock_pin, "value")
+        has("window_pin", window_pin, "value")
         whole("unit", unit, 0, 7)  # the ESP32's 8 PCNT units
         if grid is None:
             grid = Grid(min_hz=1_000_000, max_hz=TOP_HZ)
@@ -186,6 +178,7 @@ def make(calibration_file="rf_cal.json", clock="si5351", sda_pin=21, scl_pin=22,
                        ("window_pin", window_pin), ("ledc_pin", ledc_pin)):  # fmt: skip
         whole(name, gpio, 0, LAST_GPIO)
     whole("i2c_id", i2c_id, 0, 1)  # the ESP32's two I2C controllers
+    whole("pcnt_unit", pcnt_unit, 0, 7)  # PcntPort's unit, named as the caller wrote it
     if clock == "si5351":
         i2c = I2C(i2c_id, scl=Pin(scl_pin), sda=Pin(sda_pin), freq=400_000)
         source, grid, sigma = Si5351(i2c), None, 10_000  # every exact whole Hz: 1 cm

@@ -37,7 +37,7 @@ import rp2
 from machine import I2C, Pin
 
 from rangefinder import device, vernier
-from rangefinder.check import whole
+from rangefinder.check import has, whole
 from rangefinder.device.si5351 import Grid, Si5351
 from rangefinder.pulsed import grids
 
@@ -49,14 +49,6 @@ if TYPE_CHECKING:
     from rp2.asm_pio import *
 
 _NO_EDGE = 0xFFFFFFFF
-
-
-def _needs(name, value, *methods):
-    # An object with these methods (a machine.Pin, the clock): never a number, a str or None.
-    for m in methods:
-        if not callable(getattr(value, m, None)):
-            raise ValueError("%s must have %s(), got %r" % (name, m, value))
-    return value
 
 
 @rp2.asm_pio()
@@ -83,9 +75,9 @@ class PhasePort:
         # if_hz: 2 IF periods within the default 200 ms timeout_ms, and a count (2 system
         # clocks) at most a few degrees of the IF.
         self.if_hz = whole("if_hz", if_hz, 10, 1_000_000)
-        self.clock = _needs("clock", clock, "set_freq", "enable")
-        _needs("ref", ref, "value")
-        _needs("rx", rx, "value")
+        self.clock = has("clock", clock, "set_freq", "enable")
+        has("ref", ref, "value")
+        has("rx", rx, "value")
         whole("sm_id", sm_id, 0, 11)  # the RP2350's 12 (the firmware refuses what a chip lacks)
         self.settle_ms = 0
         # The meter's phase noise (measure yours and set it): half a turn says nothing at all.

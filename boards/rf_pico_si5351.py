@@ -57,21 +57,13 @@ import sys
 from machine import I2C, Pin, freq, mem32
 
 from rangefinder import device
-from rangefinder.check import whole
+from rangefinder.check import has, whole
 from rangefinder.device.si5351 import Grid, Si5351
 
 # The PWM block of each chip: its base, and the raw wrap flags INTR (one bit per slice; write 1
 # to clear) after the slices' registers (RP2040-DS 4.5.3; RP2350-DS 12.5.3, table 1131).
 PWM_MAPS = {"RP2040": (0x40050000, 0xA4), "RP2350": (0x400A8000, 0xF4)}
 TOP_HZ = 50_000_000  # the gated front's budget: 8.5 ns under CLK0's low half (45 % at worst)
-
-
-def _needs(name, value, *methods):
-    # An object with these methods (a machine.Pin, the clock): never a number, a str or None.
-    for m in methods:
-        if not callable(getattr(value, m, None)):
-            raise ValueError("%s must have %s(), got %r" % (name, m, value))
-    return value
 
 
 def _channel_b(name, gpio):
@@ -97,9 +89,9 @@ class PwmCounterPort:
 
     def __init__(self, clock, trigger, stop, count_gpio=7):
         _channel_b("count_gpio", count_gpio)
-        self.clock = _needs("clock", clock, "set_near", "enable")
-        self.trigger = _needs("trigger", trigger, "value")
-        self.stop = _needs("stop", stop, "value")
+        self.clock = has("clock", clock, "set_near", "enable")
+        self.trigger = has("trigger", trigger, "value")
+        self.stop = has("stop", stop, "value")
         self.sys_hz = freq()  # the clock the grid is made for: set_clock checks it is still so
         # B input: each half of CLK0 (45 % at worst) over one system clock; the front's budget.
         self.grid = Grid(min_hz=1_000_000, max_hz=min(TOP_HZ, 2 * self.sys_hz // 5))

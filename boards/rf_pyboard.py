@@ -114,6 +114,16 @@ def timer_grid(sysclks_hz=(HOME_HZ,)):
     return grids.Table([s // 2 for s in _sysclks(sysclks_hz)])
 
 
+def _pin(name, pin):
+    # What pyb.Pin takes (a pyb.Pin, a board or CPU pin name, a key of pyb.Pin.dict() or of its
+    # mapper), its refusal named as the caller wrote it.
+    try:
+        return pyb.Pin(pin)
+    except (TypeError, ValueError):
+        raise ValueError("%s must be a pyboard pin ('X3' or a pyb.Pin), got %r"
+                         % (name, pin)) from None  # fmt: skip
+
+
 class TimerPort:
     def __init__(self, trigger_pin="X3", stop_pin="X2", sysclks_hz=None, latency=None):
         if sysclks_hz is not None:
@@ -121,12 +131,14 @@ class TimerPort:
         if latency is not None:
             whole("latency", latency, 0, 7)  # measure_latency's range
         self.tim = pyb.Timer(2, prescaler=0, period=_MASK)
-        self.trigger_pin = pyb.Pin(trigger_pin)
-        self.stop_pin = pyb.Pin(stop_pin)
+        self.trigger_pin = _pin("trigger_pin", trigger_pin)
+        self.stop_pin = _pin("stop_pin", stop_pin)
         self.tim.channel(3, pyb.Timer.OC_FORCED_INACTIVE, pin=self.trigger_pin)  # TRIGGER low
         self.ic = self.tim.channel(2, pyb.Timer.IC, pin=self.stop_pin, polarity=pyb.Timer.RISING,
                                    callback=self._echo)  # fmt: skip
-        self.end = self.tim.channel(4, pyb.Timer.OC_TIMING, compare=0)  # the range's end
+        # The range's end: a compare, no pin.
+        self.end = self.tim.channel(4, pyb.Timer.OC_TIMING, compare=0,
+                                    polarity=pyb.Timer.HIGH)  # fmt: skip
         self.sysclks_hz = sysclks_hz  # None: the clocks found, left alone
         self.latency = latency  # L in counts, measured (measure_latency); None: not known
         self.max_count = _RANGE
@@ -205,7 +217,9 @@ class TimerPort:
         self.end.compare((self._start + _WAIT) & _MASK)  # before the flags: no old match counts
         self._ended = self._late = False
         self._armed = True
-        self.end.callback(self._range_over)  # its pending flag cleared, then enabled
+        # Its pending flag cleared, then enabled. pyb.Timer's docs give timerchannel.callback(fun);
+        # the stubs lack it.
+        self.end.callback(self._range_over)  # pyright: ignore[reportAttributeAccessIssue]
         self.tim.channel(3, pyb.Timer.OC_ACTIVE, pin=self.trigger_pin, compare=self._start,
                          polarity=pyb.Timer.HIGH)  # fmt: skip
 
@@ -233,7 +247,7 @@ class TimerPort:
         # high, and a new compare would then make no edge). TRIGGER low also clears the latch:
         # STOP falls, ready for the next shot's check and edge.
         self._armed = False
-        self.end.callback(None)  # no range to end until the next shot
+        self.end.callback(None)  # pyright: ignore[reportAttributeAccessIssue] - as in fire()
         self.tim.channel(3, pyb.Timer.OC_FORCED_INACTIVE, pin=self.trigger_pin)
 
     def idle(self):

@@ -645,13 +645,6 @@ def test_an_i2c_device_gone_is_an_error_and_the_bus_is_unlocked():
     assert rf.measure(rig.f0_hz, rig.sigma_um).status == pulse.OK
 
 
-def chain(e):
-    # An exception and those it was raised while handling (CPython's __context__).
-    while e is not None:
-        yield e
-        e = e.__context__
-
-
 def test_an_i2c_device_gone_on_busio_keeps_circuitpython_s_errno_and_says_what_was_done():
     rig = RIGS["si5351"]
     rf = rig.build(12_000_000)
@@ -659,8 +652,8 @@ def test_an_i2c_device_gone_on_busio_keeps_circuitpython_s_errno_and_says_what_w
     with pytest.raises(OSError) as e:
         rf.measure(rig.f0_hz, rig.sigma_um)
     assert e.value.errno == e.value.args[0] == 19  # ENODEV, as busio raises it
-    assert "Si5351 at 0x60 stopped answering during enable()" in str(e.value)  # idle()'s
-    assert "during set_freq(0, " in " ".join(map(str, chain(e.value)))  # where it went
+    # Where it went, not idle()'s enable() that found it gone after.
+    assert "Si5351 at 0x60 stopped answering during set_freq(0, " in str(e.value)
     assert rig.unsafe(rf) == []
 
 

@@ -150,9 +150,9 @@ def esp32_port(**kw):
 
 @pytest.mark.parametrize("bad", [True, 8, -1])
 def test_a_pcnt_unit_the_esp32_has_not_is_refused(bad):
-    refused(r"unit must be an int in \[0, 7\]", esp32_port, unit=bad)
+    refused(r"^unit must be an int in \[0, 7\]", esp32_port, unit=bad)
     Esp32().wire(7_500_000)
-    refused(r"unit must be an int in \[0, 7\]", rf_esp32.make, calibration_file=None,
+    refused(r"^pcnt_unit must be an int in \[0, 7\]", rf_esp32.make, calibration_file=None,
             pcnt_unit=bad)  # fmt: skip
 
 
@@ -249,6 +249,24 @@ def test_the_pyboard_s_sysclks_are_stated(pyboard_world, bad, words):
 @pytest.mark.parametrize("bad", [True, 8, -1, 1.0])
 def test_the_pyboard_s_latency_is_what_measure_latency_can_find(pyboard_world, bad):
     refused(r"latency must be an int in \[0, 7\]", rf_pyboard.TimerPort, latency=bad)
+
+
+@pytest.mark.parametrize("name", ["trigger_pin", "stop_pin"])
+@pytest.mark.parametrize("bad", ["Q9", None, 3.5, [1]])
+def test_a_pin_the_pyboard_has_not_is_refused_by_the_name_the_caller_wrote(
+    pyboard_world, name, bad
+):
+    # pyb.Pin's own "Pin('Q9') doesn't exist" named no parameter (a list: "unhashable").
+    refused(r"^%s must be a pyboard pin" % name, rf_pyboard.TimerPort, **{name: bad})
+    refused(r"^%s must be a pyboard pin" % name, rf_pyboard.make, calibration_file=None,
+            **{name: bad})  # fmt: skip
+
+
+def test_the_pyboard_s_pins_are_names_or_pin_objects(pyboard_world):
+    import pyb  # the fake
+
+    port = rf_pyboard.TimerPort(trigger_pin=pyb.Pin("X3"), stop_pin="X2")
+    assert (port.trigger_pin.name(), port.stop_pin.name()) == ("X3", "X2")
 
 
 def test_a_make_in_each_world_still_works():

@@ -668,13 +668,6 @@ def test_the_i2c_device_gone_mid_measurement_is_an_error_then_ok():
     assert r.status == pulse.OK and rig.unsafe(rf) == []
 
 
-def chain(e):
-    # An exception and those it was raised while handling (CPython's __context__).
-    while e is not None:
-        yield e
-        e = e.__context__
-
-
 def test_the_i2c_device_gone_mid_measurement_says_what_was_being_done():
     rig = PicoSi5351Rig()
     rf = rig.build(7_500_000)
@@ -682,10 +675,9 @@ def test_the_i2c_device_gone_mid_measurement_says_what_was_being_done():
     with pytest.raises(OSError) as e:
         rf.measure(F0_HZ, 10_000)
     # The chip went in set_freq; idle()'s enable() (all outputs off), in the device layer's
-    # finally, finds it gone too, and that is what reaches the caller (set_freq's in its chain).
+    # cleanup, finds it gone too: the first error, set_freq's, is what reaches the caller.
     assert e.value.errno == 5
-    assert "Si5351 at 0x60 stopped answering during enable()" in str(e.value)
-    assert "during set_freq(0, 50000000 Hz)" in " ".join(map(str, chain(e.value)))
+    assert "Si5351 at 0x60 stopped answering during set_freq(0, 50000000 Hz)" in str(e.value)
 
 
 def test_ctrl_c_at_any_call_leaves_the_board_safe_and_usable():

@@ -2,7 +2,8 @@
 introspection, refuses what it cannot use, on the fakes of the ports' modules: one parameter at a
 time set to a value no caller could mean (the values of support/sweep.py: None, NaN, inf, a
 string, a list, True, False, 0, 10**30, -10**30, a negative, a fraction ...), the others
-sensible, and the call must raise ValueError or TypeError within a budget of executed lines.
+sensible, and the call must raise ValueError or TypeError naming that parameter as the caller
+wrote it, within a budget of executed lines.
 Each call runs in a world wired afresh for its board (the fault matrix's rig: host_tests/rigs/),
 on the world's virtual clock; a method is called on a port built there from sensible values.
 
@@ -299,7 +300,7 @@ def test_every_board_file_has_a_world():
 
 @pytest.mark.parametrize("qual, name, bad", CASES)
 def test_bad_input_is_refused(qual, name, bad):
-    found = sweep.finding(sweep.call_label(qual, name, bad), run(qual, name, bad))
+    found = sweep.problem(sweep.call_label(qual, name, bad), name, run(qual, name, bad))
     if found:
         pytest.fail(found, pytrace=False)  # the line says it all: no traceback to format
 

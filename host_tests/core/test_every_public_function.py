@@ -1,9 +1,10 @@
 """Every public function, constructor and method of lib/rangefinder, found by introspection,
 refuses what it cannot use: one parameter at a time is set to a value no caller could mean, the
-others sensible, and the call must raise ValueError or TypeError, and finish within a budget of
-executed lines (no call runs away). The values (support/sweep.py): None, NaN, inf, a string, a
-list, and for a number True and False (a bool is never an int), 0 (never "the default": None is),
-10**30 and -10**30 (whatever sizes work has a stated maximum), a negative where only >= 0 makes
+others sensible, and the call must raise ValueError or TypeError whose message names that
+parameter as the caller wrote it (issue 21), and finish within a budget of executed lines (no
+call runs away). The values (support/sweep.py): None, NaN, inf, a string, a list, and for a
+number True and False (a bool is never an int), 0 (never "the default": None is), 10**30 and
+-10**30 (whatever sizes work has a stated maximum), a negative where only >= 0 makes
 sense, a fraction where a whole number is needed, an empty or malformed tuple, a list with one
 bad number in it. A method is called on a fresh instance built from sensible values: the
 Rangefinder on the simulated ports (sim.PulsePort, sim.PhasePort), with a calibration file in
@@ -50,7 +51,7 @@ GOOD = {  # sensible values by parameter name, where the unit rules below do not
     "dividers": [1, 2, 3], "phases": [1000, 2000], "values": [3, 1, 2],
     "points": [(1_800_000_000, 297_403), (1_825_000_000, 13_412)],
     "offsets_mdeg": {1_800_000_000: 100, 1_825_000_000: 200}, "iv": (4, 50_000_000, 5, 50_000_000),
-    "kind": "uniform", "name": "x_hz", "value": 1, "s": None, "address": 0x60,
+    "kind": "uniform", "value": 1, "s": None, "address": 0x60,
     "calibration_file": "rf_cal.json", "path": "rf_cal.json", "window_candidates": 1000,
     "latency_counts": 3, "actual_hz": 50_000_000, "delay_um": (0, 2000, 1000, 500),
     "u_df_hz": 1800.0, "f_max_hz": 2_000_000_000, "jitter": "uniform",
@@ -62,6 +63,7 @@ GOOD_FOR = {
     # needed; the pulse calibration is probed here, and freqs_hz's values with it.
     "driver.Rangefinder.calibrate": {"f0_hz": 50_000_000, "freqs_hz": [50_000_000]},
     "driver.Rangefinder.measure_phase": {"f_hz": 50_000_000, "df_hz": 5_000_000},
+    "driver.Rangefinder.start": {"port": lambda: None},  # None: its first port (not another's)
     "si5351.Si5351.set_freq": {"freq_hz": 10_000_000},
     "jitter.Spread.feed": {"actual_hz": 40_000_000},  # its first clock on the grid of OBJECTS
     "calibration.from_record": {"data": lambda: _calibration().record()},  # what a file holds
@@ -159,6 +161,7 @@ OBJECTS = {
 }
 NOT_PROBED = {  # parameters whose every value is fine
     "what",  # a label for a message: printed, whatever it is
+    "name",  # the caller's name for what is checked (calstore.check_path): a label too
 }
 NON_NEGATIVE = ("_hz", "_um", "_mm_s", "_ps", "_fs", "_ppb", "_ms", "_percent", "_pa", "_ppm")
 WHOLE = ("_hz", "_um", "_mm_s", "_ps", "_fs", "_mdeg", "_ppb", "_ms")
@@ -358,9 +361,34 @@ def slowest(request):
 
 @pytest.mark.parametrize("qual, name, bad", CASES)
 def test_bad_input_is_refused(qual, name, bad):
-    found = sweep.finding(sweep.call_label(qual, name, bad), run(qual, name, bad))
+    found = sweep.problem(sweep.call_label(qual, name, bad), name, run(qual, name, bad))
     if found:
         pytest.fail(found, pytrace=False)  # the line says it all: no traceback to format
+
+
+def _refusing(message):
+    def single_shot(count, freq_hz):
+        raise ValueError(message)
+
+    return sweep.outcome(single_shot, {"count": 3, "freq_hz": 0})
+
+
+def test_a_refusal_naming_the_callee_s_parameter_fails_the_sweep():
+    # single_shot(freq_hz=0) once said "f0_hz must be ...", the name of what it passed it to.
+    found = _refusing("f0_hz must be an int in [1, 2**60), got 0")
+    assert "does not name freq_hz" in sweep.problem("single_shot(freq_hz=0)", "freq_hz", found)
+
+
+def test_a_name_inside_another_is_not_the_parameter_s():
+    # rf_esp32.make(pcnt_unit=...) once said "unit must be ...": the reverse is caught as well.
+    found = _refusing("pcnt_unit must be an int in [0, 7], got 8")
+    assert sweep.problem("f(unit=8)", "unit", found)
+
+
+def test_a_refusal_naming_the_parameter_passes_the_sweep():
+    for message in ("freq_hz must be an int in [1, 2**60), got 0",
+                    "freq_hz=0 is not a clock of this grid"):  # fmt: skip
+        assert sweep.problem("single_shot(freq_hz=0)", "freq_hz", _refusing(message)) is None
 
 
 @pytest.mark.parametrize("qual", sorted(CALLABLES))
@@ -409,7 +437,7 @@ def set_bad(cls_qual, name, bad):
 
 @pytest.mark.parametrize("cls_qual, name, bad", SETTING_CASES)
 def test_a_bad_setting_is_refused_when_set(cls_qual, name, bad):
-    found = sweep.finding(setting_label(cls_qual, name, bad), set_bad(cls_qual, name, bad))
+    found = sweep.problem(setting_label(cls_qual, name, bad), name, set_bad(cls_qual, name, bad))
     if found:
         pytest.fail(found, pytrace=False)  # the line says it all: no traceback to format
 

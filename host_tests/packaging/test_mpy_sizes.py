@@ -26,9 +26,11 @@ BUDGETS = {
     # port (shots.py: 1508), the pulsed measurement (stepping.py: 2076), the phase readings
     # (phases.py: 1434) and the calibration (calibrating.py: 2228); 10012 in all with
     # device/__init__.py: each module repeats the names it shares.
-    "rangefinder/device/driver.py": 1088,
+    # Issue 21 (nothing runs away): every input checked, settings checked when set, the guard on
+    # the port, bus errors with context, stated maxima (raised then; the size before it after #).
+    "rangefinder/device/driver.py": 1408,  # 1088
     "rangefinder/device/contract.py": 1856,
-    "rangefinder/device/shots.py": 1856,
+    "rangefinder/device/shots.py": 2240,  # 1509
     "rangefinder/device/stepping.py": 2496,
     "rangefinder/device/phases.py": 1728,
     "rangefinder/device/calibrating.py": 2688,
@@ -36,7 +38,7 @@ BUDGETS = {
     # pulsed/grids.py: 989; 2273 with the whole-set search and Divided; 2810 with
     # the checks and nearest(), the boards' one nearest-clock; 3088 with Bisection, the bisection
     # on a grid, out of pulse.py for the micro:bit (raised each time)
-    "rangefinder/pulsed/grids.py": 3584,
+    "rangefinder/pulsed/grids.py": 4160,  # 3315
     "rangefinder/uncertainty/gum.py": 5632,  # 3063; 4812 with the frequency planner (raised then)
     "rangefinder/pulsed/jitter.py": 5376,  # 4447 with the dither and the jitter sweep
     "rangefinder/phase/multifreq.py": 2560,  # 1683; 2084 as the joint ML search (raised then)
@@ -48,7 +50,7 @@ BUDGETS = {
     # measurement is asked as one value (issue 20) (raised each time)
     "rangefinder/pulsed/methods.py": 1344,
     # device/si5351.py: 1636; 2173 with the whole-set search; 2631 with the 0.2.0 import paths
-    "rangefinder/device/si5351.py": 2752,
+    "rangefinder/device/si5351.py": 3328,  # 2631
     "rangefinder/sim.py": 2112,  # 1747
     "rangefinder/pulsed/sweeps.py": 1152,  # 940
     "rangefinder/device/ticks.py": 448,  # 331: the ms clock, out of device.py for the Si5351 too
@@ -57,7 +59,10 @@ BUDGETS = {
     "rangefinder/pulsed/__init__.py": 128,  # 49
     "rangefinder/phase/__init__.py": 128,  # 48
     "rangefinder/uncertainty/__init__.py": 128,  # 54
-    "rangefinder/device/__init__.py": 384,  # 301
+    "rangefinder/device/__init__.py": 448,  # 301; 385 with Calibration
+    # The calibration as a value, its versioned record checked whole, and the file (issue 20, 21).
+    "rangefinder/device/calibration.py": 3584,  # 3273
+    "rangefinder/device/calstore.py": 1536,  # 1403 (626 before the checks and the second cut)
 }
 # The old paths (rangefinder/grids.py and the like: one star import each), until 0.3.0.
 OLD_PATH_BUDGET = 128  # 63-71
@@ -66,22 +71,23 @@ OLD_PATH_BUDGET = 128  # 63-71
 # jitter.py, 32827 B with calstore.py and the board effects; 42749 B with the subpackages of
 # 0.2.0, their old paths and device/ split by job (issue 20) (raised each time).
 NEW_MODULE_BUDGET = 4096
-TOTAL_BUDGET = 46 * 1024
+TOTAL_BUDGET = 52 * 1024  # 46 KB before issue 21 (its checks, Calibration)
 
 
 # Board files, .mpy bytes: each budget about 15 % over its size once the boards were fixed against
 # the waveform world (size before that in the comment: the latch, disarm/idle, stop_stuck and
 # the datasheet effects each cost a little).
 BOARD_BUDGETS = {
-    "rf_cp_pico.py": 3200,  # 2682 (2402); 3088 with the 0.2.0 import paths
-    "rf_esp32.py": 2176,  # 1907 (1642)
+    # Issue 21: every input checked, wrapping counters reported as overflow (raised then).
+    "rf_cp_pico.py": 4224,  # 2682 (2402); 3088 with the 0.2.0 import paths; 3870 issue 21
+    "rf_esp32.py": 2560,  # 1907 (1642); 2311 issue 21
     "rf_pico_phase.py": 2112,  # 1838 (1703)
-    "rf_pico_pio.py": 2176,  # 1899 (1656)
-    "rf_pico_si5351.py": 1728,  # 1479 (1285)
+    "rf_pico_pio.py": 2560,  # 1899 (1656); 2341 issue 21
+    "rf_pico_si5351.py": 2048,  # 1479 (1285); 1833 issue 21
     # rf_pyboard.py: 2493 with measure_latency (the capture latency measured on the board for
     # the sysclks option, not assumed), the grid from tim.source_freq(), stop_stuck at the
     # trigger and the default sigma_um (raised then)
-    "rf_pyboard.py": 2880,  # 1502 (1369)
+    "rf_pyboard.py": 3584,  # 1502 (1369); 3306 issue 21 (the range-end compare)
     "rf_sim.py": 320,  # 225
 }
 BOARDS = os.path.join(os.path.dirname(LIB), "boards")

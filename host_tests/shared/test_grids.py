@@ -274,8 +274,7 @@ def test_what_is_not_a_grid_is_an_error_naming_grid_not_an_attribute_error():
         raises(ValueError, "grid must have near", grids.Bisection, 50_000_000, 10_000, grid=bad)
         raises(ValueError, "grid must have near", jitter.edge_near, 80_000_000, 50_000_000, bad,
                100_000)  # fmt: skip
-        port = sim.PulsePort(sim.Target(3_000_000), grid=bad)
-        raises(ValueError, "grid must have near", port.set_clock, 50_000_000)
+        raises(ValueError, "grid must have near", sim.PulsePort, sim.Target(3_000_000), grid=bad)
     raises(ValueError, "grid must have near", grids.nearest, None, 50_000_000)
 
 

@@ -16,6 +16,7 @@ import contextlib
 import inspect
 import math
 import os
+import re
 import sys
 import time
 
@@ -131,13 +132,25 @@ def finding(call, found):
     return "%s raised %s: %s, not ValueError/TypeError" % (call, type(what).__name__, what)
 
 
+def names(message, name):
+    # Whether message names the parameter `name` as a word of its own ("f" is not named by
+    # "f0_hz must be", nor "unit" by "pcnt_unit must be"; "grid.top_hz" and "iv[0]" name theirs).
+    return re.search(r"(?<![\w.])%s(?!\w)" % re.escape(name), message) is not None
+
+
 def unnamed(call, name, found):
-    # For the report (informational): a refusal whose message does not name the parameter as
-    # the caller wrote it (issue 21: errors name the parameter), else None.
+    # A refusal whose message does not name the parameter as the caller wrote it (issue 21:
+    # errors name the parameter), else None.
     kind, what = found
-    if kind != "refused" or name in str(what):
+    if kind != "refused" or names(str(what), name):
         return None
-    return "%s: %s: %s" % (call, type(what).__name__, what)
+    return "%s was refused, but its message does not name %s: %s: %s" % (
+        call, name, type(what).__name__, what)  # fmt: skip
+
+
+def problem(call, name, found):
+    # What a sweep's test fails on: a finding, or a refusal that does not name the parameter.
+    return finding(call, found) or unnamed(call, name, found)
 
 
 def label(value):
@@ -250,13 +263,9 @@ def report(path=None):
     times = Times()
     groups = {}
     counts = {}
-    quiet = []  # refused, without naming the parameter (not failed)
     with faultmatrix.virtual_time(), world.machine_named(world.FRESH_MACHINE):
         for sweep in (core, boards):
             for file, text, kind in sweep.findings(times):
-                if kind == "unnamed":
-                    quiet.append("%s: %s" % (file, text))
-                    continue
                 counts[kind] = counts.get(kind, 0) + 1
                 groups.setdefault(file, []).append(text)
     out = ["# Bad-input sweep findings", ""]
@@ -270,8 +279,6 @@ def report(path=None):
     for file in sorted(groups):
         out += ["", "## %s (%d)" % (file, len(groups[file])), ""]
         out += ["- " + t for t in groups[file]]
-    out += ["", "## Refused, but the message does not name the parameter (informational, %d)"
-            % len(quiet), ""] + ["- " + t for t in quiet]  # fmt: skip
     slow = [line for line in times.lines(len(times.seconds)) if float(line.split()[0]) > 2]
     out += ["", "## Calls over 2 s of wall time on this machine (%d)" % len(slow), "", "```"]
     out += slow + ["```"]

@@ -76,3 +76,11 @@ def flag(name, value):
     if value is not True and value is not False:
         raise ValueError("%s must be True or False, got %r" % (name, value))
     return value
+
+
+def has(name, value, *methods):
+    # An object with these methods (a Pin, an I2C bus, a clock): never a number, a str or None.
+    for m in methods:
+        if not callable(getattr(value, m, None)):
+            raise ValueError("%s must have %s(), got %r" % (name, m, value))
+    return value

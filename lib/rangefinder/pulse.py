@@ -101,8 +101,8 @@ class Stepper:
     def feed(self, count, actual_hz=None):  # noqa: F811 - the count of a shot, not the model
         if self.done:
             raise ValueError("feed: stepper is done")
-        if type(count) is not int or count < 0:
-            raise ValueError("count must be an int >= 0, got %r" % (count,))
+        if type(count) is not int or not 0 <= count < 1 << 60:
+            raise ValueError("count must be an int in [0, 2**60), got %r" % (count,))
         f = self.freq_hz if actual_hz is None else actual_hz
         positive("actual_hz", f)
         self.shots.append((f, count))

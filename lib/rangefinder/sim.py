@@ -5,7 +5,7 @@
 
 from .check import one_of, whole
 from .pulse import SPEED_MM_S
-from .pulsed.grids import nearest
+from .pulsed.grids import nearest, top_hz
 
 _PS = 1_000_000_000_000  # picoseconds per second
 TURN = 360_000  # millidegrees, as in vernier.py
@@ -123,6 +123,8 @@ class PulsePort:
         whole("polls", polls, 0)
         one_of("echo", echo, (True, False))
         whole("max_count", max_count, 1)
+        if grid is not None:
+            top_hz(grid)  # a grid, or a ValueError naming it
         self.target = target
         self.grid = grid
         self.polls = polls

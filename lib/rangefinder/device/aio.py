@@ -20,10 +20,18 @@ async def _run(steps):
         steps.close()
 
 
+def _steps(rf, name):
+    fn = getattr(rf, name, None)
+    if not callable(fn):
+        raise ValueError("rf must be a device.Rangefinder, got %r" % (rf,))
+    return fn
+
+
 async def measure(rf, *args, **kwargs):
     # As rf.measure(...), the same arguments.
-    return await _run(rf.measure_steps(*args, **kwargs))
+    return await _run(_steps(rf, "measure_steps")(*args, **kwargs))
 
 
-async def read_phases(rf, freqs_hz, average=1, raise_timeout=False):
-    return await _run(rf.read_phases_steps(freqs_hz, average, raise_timeout))
+async def read_phases(rf, freqs_hz, average=1, raise_timeout=False, calibration=None):
+    return await _run(_steps(rf, "read_phases_steps")(freqs_hz, average, raise_timeout,
+                                                       calibration))  # fmt: skip

@@ -112,7 +112,7 @@ class Calibration:
 def from_record(data):
     # The Calibration a file's record holds; ValueError (or TypeError) when it is not whole.
     if not isinstance(data, dict):
-        raise ValueError("a calibration record is a JSON object, got %r" % (type(data),))
+        raise ValueError("data must be a calibration record (a JSON object), got %r" % type(data))
     if "version" not in data:
         return _from_version_0(data)
     version = data["version"]

@@ -48,9 +48,10 @@ def check_files(files):
     return files or Files()
 
 
-def check_path(path):
+def check_path(path, name="path"):
+    # name: as the caller wrote it (the Rangefinder's calibration_file).
     if not isinstance(path, str) or not path:
-        raise ValueError("calibration_file must be a file name (a str) or None, got %r" % (path,))
+        raise ValueError("%s must be a file name (a str), got %r" % (name, path))
     return path
 
 

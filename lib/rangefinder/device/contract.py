@@ -108,7 +108,7 @@ def _check_ports(pulse_port, phase_port):
 
 
 def _check_average(average):
-    if not isinstance(average, int) or not 1 <= average <= 1000:
+    if isinstance(average, bool) or not isinstance(average, int) or not 1 <= average <= 1000:
         raise ValueError("average must be an int in [1, 1000], got %r" % (average,))
 
 

@@ -43,7 +43,7 @@ class Rangefinder(Calibrating, Phases, Stepping, Shots):
         self.timeout_ms = timeout_ms
         self.speed_mm_s = pulse.SPEED_MM_S  # the wave's speed; set it for sound or another medium
         if calibration_file is not None:
-            calstore.check_path(calibration_file)
+            calstore.check_path(calibration_file, "calibration_file (or None)")
         self.calibration_file = calibration_file
         calstore.check_files(files)
         self.files = files  # what the calibration is written through (None: calstore.Files)

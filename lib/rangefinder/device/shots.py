@@ -29,6 +29,9 @@ class Shots:
 
     def start(self, freq_hz, port=None):
         pulse.positive("freq_hz", freq_hz)
+        if port is not None and port is not self.pulse_port and port is not self.phase_port:
+            raise ValueError("port must be None (the first), or this Rangefinder's pulse_port or"
+                             " phase_port, got %r" % (port,))  # fmt: skip
         self._not_measuring()  # its shots are the measurement's: one more would be fed to it
         return self._start(freq_hz, port or self.pulse_port or self.phase_port)
 
@@ -49,9 +52,12 @@ class Shots:
                 self.sleep_ms(whole("port.settle_ms", settle_ms, 0, 1000))
             self._pending = _Pending(port, actual_hz, self.ticks_ms())
             port.fire()
-        except BaseException:
-            self._over(port)
-            raise
+        except BaseException as e:
+            try:
+                self._over(port)
+            except Exception:  # after the first error: see _end
+                pass
+            raise e
         return actual_hz
 
     def ready(self):
@@ -140,13 +146,26 @@ class Shots:
         self._hold(port)
         self._measuring += 1
         try:
-            return (yield from steps)
-        finally:
-            self._measuring -= 1
+            r = yield from steps
+        except BaseException as e:
+            self._end(port, e)
+            raise e
+        self._end(port, None)
+        return r
+
+    def _end(self, port, failed):
+        # The measurement is over: its shot disarmed, the port idle and free. When it failed,
+        # that failure is what the caller sees: an error cleaning up after it (a chip already
+        # gone) follows from it and would hide it.
+        self._measuring -= 1
+        try:
             try:
                 self._abandon()
             finally:
                 self._free(port)
+        except Exception:
+            if failed is None:
+                raise
 
     def _drive(self, steps):
         # Run a measurement's generator to its end and return what it returns; on anything else

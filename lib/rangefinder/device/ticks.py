@@ -17,7 +17,12 @@ except AttributeError:
         from supervisor import ticks_ms
 
         ticks_diff = supervisor_ticks_diff
+
+        def sleep_ms(ms):
+            time.sleep(ms / 1000)  # 0 too: it runs the background tasks (USB)
+
     except ImportError:  # CPython, for the host tests and host-side use
+        import os
 
         def ticks_ms():
             return int(time.monotonic() * 1000)
@@ -25,5 +30,10 @@ except AttributeError:
         def ticks_diff(a, b):
             return a - b
 
-    def sleep_ms(ms):
-        time.sleep(ms / 1000)
+        def sleep_ms(ms):
+            # 0 between polls: give way to other threads, without time.sleep(0)'s tens of us
+            # (the timer slack), which made a simulated measurement 20 times its work.
+            if ms:
+                time.sleep(ms / 1000)
+            else:
+                os.sched_yield()

@@ -20,6 +20,8 @@ def offsets(points, reference_um, speed_mm_s=SPEED_MM_S):
 
 def correct(points, offsets_mdeg):
     # The phases with their frequency's offset taken off: [(f_hz, p_mdeg), ...].
+    if not isinstance(offsets_mdeg, dict):
+        raise ValueError("offsets_mdeg must be a dict {f_hz: mdeg}, got %r" % (offsets_mdeg,))
     out = []
     for f, p in _pairs(points):
         if f not in offsets_mdeg:

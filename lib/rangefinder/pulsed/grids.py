@@ -23,7 +23,7 @@
 # stepper on a grid: it sets pulse.Bisection's offers hook from the grid.
 
 from .. import pulse
-from ..check import whole
+from ..check import LIMIT, whole
 from ..pulse import SPEED_MM_S, positive
 
 # The most counts nearest_edge looks at per split: 2000 is T f_max for a target 2 km away on a
@@ -58,6 +58,8 @@ def nearest_edge(iv, min_hz, max_hz, neighbours):
     a, b, c, d = _interval(iv)
     whole("min_hz", min_hz, 1)
     whole("max_hz", max_hz, min_hz)
+    if not callable(neighbours):
+        raise ValueError("neighbours must be a function (x -> clocks), got %r" % (neighbours,))
     bd2, m = 2 * b * d, a * d + c * b  # t = m / bd2
     best = None
     j_lo = a * min_hz // b + 1  # j/f > a/b needs j > a*min_hz/b
@@ -131,8 +133,8 @@ class Continuous:
     # aim is looked at).
     def __init__(self, min_hz=1, max_hz=None):
         positive("min_hz", min_hz)
-        if max_hz is not None and (type(max_hz) is not int or max_hz < min_hz):
-            raise ValueError("max_hz must be an int >= min_hz = %r, got %r" % (min_hz, max_hz))
+        if max_hz is not None:
+            whole("max_hz (>= min_hz)", max_hz, min_hz)
         self.min_hz = min_hz
         self.max_hz = max_hz
         self.top_hz = max_hz
@@ -167,13 +169,23 @@ def with_top(f, top_hz):
     return [f] if f == top_hz else [f, top_hz]
 
 
+def _many(name, value):
+    # Clocks or dividers: a list, tuple, range or set of at most MAX_PAIRS (a range's length is
+    # known before a set is made of it).
+    kinds = (list, tuple, range, set, frozenset)
+    if not isinstance(value, kinds) or not 1 <= len(value) <= MAX_PAIRS:
+        raise ValueError("%s must be a list, tuple, range or set of 1 to %d, got %r"
+                         % (name, MAX_PAIRS, value))  # fmt: skip
+    return value
+
+
 class Table:
     # A finite set of frequencies; near() gives the achievable neighbours on each side, split()
     # searches the whole set.
     def __init__(self, freqs_hz, span=4):
-        self.freqs_hz = sorted(set(freqs_hz))
-        if not self.freqs_hz or not all(type(f) is int and f > 0 for f in self.freqs_hz):
-            raise ValueError("freqs_hz must hold at least one frequency, all ints > 0")
+        self.freqs_hz = sorted(set(_many("freqs_hz", freqs_hz)))
+        if not self.freqs_hz or not all(type(f) is int and 0 < f < LIMIT for f in self.freqs_hz):
+            raise ValueError("freqs_hz must hold at least one frequency, all ints in [1, 2**60)")
         positive("span", span)
         self.top_hz = self.freqs_hz[-1]
         self.span = span
@@ -234,10 +246,10 @@ class Divided(Table):
         whole("min_hz", min_hz, 1)
         if max_hz is not None:
             whole("max_hz", max_hz, min_hz)
-        self.sources_hz = set(sources_hz)
-        self.dividers = sorted(set(dividers))
-        if not self.dividers or not all(type(k) is int and k > 0 for k in self.dividers):
-            raise ValueError("dividers must hold at least one divider, all ints > 0")
+        self.sources_hz = set(_many("sources_hz", sources_hz))
+        self.dividers = sorted(set(_many("dividers", dividers)))
+        if not self.dividers or not all(type(k) is int and 0 < k < LIMIT for k in self.dividers):
+            raise ValueError("dividers must hold at least one divider, all ints in [1, 2**60)")
         if len(self.sources_hz) * len(self.dividers) > MAX_PAIRS:
             raise ValueError("sources_hz and dividers must make at most %d pairs, got %d x %d"
                              % (MAX_PAIRS, len(self.sources_hz), len(self.dividers)))  # fmt: skip
@@ -254,10 +266,11 @@ class Divided(Table):
 
     def setting(self, freq_hz):
         # (source_hz, k) making freq_hz exactly: the smallest divider that does.
+        whole("freq_hz", freq_hz, 1)
         for k in self.dividers:
             if freq_hz * k in self.sources_hz:
                 return freq_hz * k, k
-        raise ValueError("%r Hz is not a clock of this grid" % (freq_hz,))
+        raise ValueError("freq_hz=%d is not a clock of this grid" % freq_hz)
 
 
 def rp2040_pll(divider=1, min_hz=1, max_hz=200_000_000, xtal_hz=12_000_000, sm_dividers=1,
@@ -272,5 +285,7 @@ def rp2040_pll(divider=1, min_hz=1, max_hz=200_000_000, xtal_hz=12_000_000, sm_d
     whole("sm_dividers", sm_dividers, 1, 1024)
     whole("min_hz", min_hz, 1)
     whole("max_hz", max_hz, min_hz)
+    whole("sys_min_hz", sys_min_hz, 1)  # named here, as the caller wrote them
+    whole("sys_max_hz", sys_max_hz, sys_min_hz)
     sys_hz = rp2040_sys_hz(sys_min_hz, sys_max_hz, xtal_hz)
     return Divided(sys_hz, [divider * k for k in range(1, sm_dividers + 1)], min_hz, max_hz)

@@ -76,7 +76,7 @@ def density(x_fs, j_fs, kind):
 def _law(x_fs, j_fs, kind):
     whole("x_fs", x_fs)
     whole("j_fs", j_fs, 1)
-    one_of("jitter", kind, (UNIFORM, GAUSS))
+    one_of("kind", kind, (UNIFORM, GAUSS))
 
 
 def edge_near(t_fs, f0_hz, grid, reach_fs):

@@ -73,6 +73,8 @@ def measure(count_at, f0_hz, sigma_um=None, method="bisection", gap_hz=None, gri
             speed_mm_s=SPEED_MM_S, jitter_ps=0, jitter="uniform", shots=None):  # fmt: skip
     # count_at(freq_hz) takes one shot and returns the count, or (count, actual_hz) when the clock
     # it ran at differs from the one asked for. Every stepper ends in a bounded number of shots.
+    if not callable(count_at):
+        raise ValueError("count_at must be a function (freq_hz -> count), got %r" % (count_at,))
     s = stepper(f0_hz, sigma_um, method, gap_hz, grid, speed_mm_s, jitter_ps, jitter, shots)
     while not s.done:
         got = count_at(s.freq_hz)

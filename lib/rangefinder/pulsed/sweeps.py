@@ -69,6 +69,7 @@ class Single(Stepper):
 
 
 def single_shot(count, freq_hz, speed_mm_s=SPEED_MM_S):
+    positive("freq_hz", freq_hz)  # named as the caller wrote it: Single's is f0_hz
     s = Single(freq_hz, speed_mm_s)
     s.feed(count)
     return s.result

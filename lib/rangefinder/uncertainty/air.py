@@ -7,7 +7,7 @@
 
 import math
 
-from ..check import one_of, whole
+from ..check import one_of, real, whole
 
 C_MM_S = 299792458000  # the speed of light in vacuum, exact
 
@@ -46,22 +46,12 @@ def _one_minus_z(t_c, p_pa, xw):
     ) - pt * pt * (1.83e-11 - 0.765e-8 * xw * xw)  # fmt: skip
 
 
-def _numbers(**values):
-    for name, v in values.items():
-        if isinstance(v, (str, bytes, bool)) or v != v * 1:  # True is not 1 degC
-            raise ValueError("%s must be a number, got %r" % (name, v))
-
-
 def _check(t_c, p_pa, rh_percent, co2_ppm):
-    _numbers(t_c=t_c, p_pa=p_pa, rh_percent=rh_percent, co2_ppm=co2_ppm)
-    if not -40 <= t_c <= 100:
-        raise ValueError("t_c must be in [-40, 100] degC, got %r" % (t_c,))
-    if not 10_000 <= p_pa <= 140_000:
-        raise ValueError("p_pa must be in [10000, 140000] Pa, got %r" % (p_pa,))
-    if not 0 <= rh_percent <= 100:
-        raise ValueError("rh_percent must be in [0, 100], got %r" % (rh_percent,))
-    if not 0 <= co2_ppm <= 2000:
-        raise ValueError("co2_ppm must be in [0, 2000], got %r" % (co2_ppm,))
+    # Finite numbers (never a bool: True is not 1 degC) in Ciddor's ranges.
+    real("t_c", t_c, -40, 100)
+    real("p_pa", p_pa, 10_000, 140_000)
+    real("rh_percent", rh_percent, 0, 100)
+    real("co2_ppm", co2_ppm, 0, 2000)
 
 
 def refractivity(
@@ -70,9 +60,7 @@ def refractivity(
     # n - 1 of moist air by Ciddor's equations (NIST Engineering Metrology Toolbox, app. A-III).
     # group=True: the group refractivity n_g - 1 = (n - 1) + sigma dn/dsigma, the index that
     # delays a modulation envelope (phase-shift ranging) rather than the carrier.
-    _numbers(wavelength_nm=wavelength_nm)
-    if not 300 <= wavelength_nm <= 1700:
-        raise ValueError("wavelength_nm must be in [300, 1700] nm, got %r" % (wavelength_nm,))
+    real("wavelength_nm", wavelength_nm, 300, 1700)
     _check(t_c, p_pa, rh_percent, co2_ppm)
     s = (1000.0 / wavelength_nm) ** 2  # sigma^2, 1/um^2
     k0, k1, k2, k3 = _K
@@ -118,17 +106,10 @@ def sound_speed_mm_s(t_c=20.0, rh_percent=50.0, p_pa=101325.0, co2_ppm=400.0):
     # times the ideal-gas ratio c(t) / c(end) of the same humid air. That ratio, held against
     # Cramer across his whole 30 K, errs by up to 2.4e-4 (saturated air), so out there the speed
     # is good to about 1e-3 (docs/methods.md).
-    _numbers(t_c=t_c, rh_percent=rh_percent, p_pa=p_pa, co2_ppm=co2_ppm)
-    if not -40 <= t_c <= 60:
-        raise ValueError("t_c must be in [-40, 60] degC, got %r" % (t_c,))
-    if not 75_000 <= p_pa <= 102_000:
-        raise ValueError(
-            "p_pa must be in [75000, 102000] Pa for Cramer's equation, got %r" % (p_pa,)
-        )
-    if not 0 <= rh_percent <= 100:
-        raise ValueError("rh_percent must be in [0, 100], got %r" % (rh_percent,))
-    if not 0 <= co2_ppm <= 10_000:
-        raise ValueError("co2_ppm must be in [0, 10000], got %r" % (co2_ppm,))
+    real("t_c", t_c, -40, 60)
+    real("rh_percent", rh_percent, 0, 100)
+    real("p_pa", p_pa, 75_000, 102_000)  # Cramer's equation's range
+    real("co2_ppm", co2_ppm, 0, 10_000)
     end = min(max(t_c, 0.0), 30.0)
     c = _cramer(end, rh_percent, p_pa, co2_ppm)
     if end != t_c:
