@@ -122,18 +122,26 @@ def test_a_shot_started_again_before_it_was_read_disarms_the_first():
 
 
 class Sleeps:
+    # A clock that moves only when slept on: what a test of waits needs, whatever the load.
     def __init__(self):
         self.slept = []
+        self.now_ms = 0
 
     def sleep_ms(self, ms):
         self.slept.append(ms)
+        self.now_ms += ms
+
+    def ticks_ms(self):
+        return self.now_ms
 
 
 def test_a_settle_time_is_waited_even_where_it_is_longer_than_the_timeout():
     # A PLL's relock (about 12 ms) against a short timeout_ms: the wait is not the shot's time.
     port = Port(sim.Target(7_500_000), settle_ms=12)
     s = Sleeps()
-    assert device.Rangefinder(port, timeout_ms=5, sleep_ms=s.sleep_ms).measure(F0, SIGMA)
+    rf = device.Rangefinder(port, timeout_ms=5, sleep_ms=s.sleep_ms, ticks_ms=s.ticks_ms,
+                            ticks_diff=lambda a, b: a - b)  # fmt: skip
+    assert rf.measure(F0, SIGMA)
     assert 12 in s.slept
 
 
