@@ -267,15 +267,7 @@ def bad_values(c, name, param):
     )  # fmt: skip
 
 
-def cases():
-    for qual, c in CALLABLES.items():
-        for p in c.params:
-            for bad in bad_values(c, p.name, p):
-                yield pytest.param(qual, p.name, bad,
-                                   id="%s-%s-%s" % (qual, p.name, sweep.label(bad)))  # fmt: skip
-
-
-CASES = list(cases())
+CASES = list(sweep.cases(CALLABLES, lambda qual, c, p: bad_values(c, p.name, p)))
 TIMES = sweep.Times()
 
 
@@ -317,13 +309,4 @@ def findings(times):
     # (file, line, kind) for each finding, for support/sweep.py's report.
     global TIMES
     TIMES = times
-    for case in CASES:
-        qual, name, bad = case.values
-        found = run(qual, name, bad)
-        call = sweep.call_label(qual, name, bad)
-        text = sweep.finding(call, found)
-        if text:
-            yield CALLABLES[qual].file, text, found[0]
-        quiet = sweep.unnamed(call, name, found)
-        if quiet:
-            yield CALLABLES[qual].file, quiet, "unnamed"
+    yield from sweep.findings_of(CASES, run, sweep.call_label, lambda q: CALLABLES[q].file)

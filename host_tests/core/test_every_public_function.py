@@ -332,15 +332,7 @@ def bad_values(qual, name, param):
     )  # fmt: skip
 
 
-def cases():
-    for qual, c in CALLABLES.items():
-        for p in c.params:
-            for bad in bad_values(qual, p.name, p):
-                yield pytest.param(qual, p.name, bad,
-                                   id="%s-%s-%s" % (qual, p.name, sweep.label(bad)))  # fmt: skip
-
-
-CASES = list(cases())
+CASES = list(sweep.cases(CALLABLES, lambda qual, c, p: bad_values(qual, p.name, p)))
 TIMES = sweep.Times()
 
 
@@ -446,23 +438,9 @@ def findings(times):
     # (file, line, kind) for each finding, for support/sweep.py's report.
     global TIMES
     TIMES = times
-    for case in CASES:
-        qual, name, bad = case.values
-        found = run(qual, name, bad)
-        call = sweep.call_label(qual, name, bad)
-        text = sweep.finding(call, found)
-        if text:
-            yield CALLABLES[qual].file, text, found[0]
-        quiet = sweep.unnamed(call, name, found)
-        if quiet:
-            yield CALLABLES[qual].file, quiet, "unnamed"
-    for case in SETTING_CASES:
-        cls_qual, name, bad = case.values
-        found = set_bad(cls_qual, name, bad)
-        call = setting_label(cls_qual, name, bad)
-        text = sweep.finding(call, found)
-        if text:
-            yield CALLABLES[cls_qual].file, text, "setting " + found[0]
-        quiet = sweep.unnamed(call, name, found)
-        if quiet:
-            yield CALLABLES[cls_qual].file, quiet, "unnamed"
+    yield from sweep.findings_of(CASES, run, sweep.call_label, file_of)
+    yield from sweep.findings_of(SETTING_CASES, set_bad, setting_label, file_of, "setting ")
+
+
+def file_of(qual):
+    return CALLABLES[qual].file

@@ -153,6 +153,31 @@ def problem(call, name, found):
     return finding(call, found) or unnamed(call, name, found)
 
 
+def cases(callables, bad_values):
+    # One pytest case per (callable, parameter, bad value): bad_values(qual, c, param) lists them.
+    import pytest
+
+    for qual, c in callables.items():
+        for p in c.params:
+            for bad in bad_values(qual, c, p):
+                yield pytest.param(qual, p.name, bad, id="%s-%s-%s" % (qual, p.name, label(bad)))
+
+
+def findings_of(cases, run, label_of, file_of, kind=""):
+    # (file, line, kind) for each finding of the cases, for report(): run(qual, name, bad) is
+    # the outcome of one, label_of(qual, name, bad) its call as a caller writes it.
+    for case in cases:
+        qual, name, bad = case.values
+        found = run(qual, name, bad)
+        call = label_of(qual, name, bad)
+        text = finding(call, found)
+        if text:
+            yield file_of(qual), text, kind + found[0]
+        quiet = unnamed(call, name, found)
+        if quiet:
+            yield file_of(qual), quiet, "unnamed"
+
+
 def label(value):
     # A short, stable name for a value (test ids: the same in every process, for pytest-xdist).
     if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= HUGE:
