@@ -248,3 +248,14 @@ def test_a_garbled_exchange_is_retried():
     mb.port = FakePort([b"OK(7,)|x\r\n#6#424\r\n\x04\x04>", b"OK(5,)|x\r\n#6#422\r\n\x04\x04>"])
     assert mb.call("f", 5) == "x"
     assert mb.retries == 3
+
+
+def test_after_a_garbled_exchange_the_writes_are_paced_slower():
+    mb = microbit.Microbit()
+    pause = mb.write_pause
+    mb.port = FakePort([b"OK\x04\x04>", b"OK#v\r\n42\r\n\x04\x04>"])
+    assert mb.run("print(42)") == "42\n"
+    assert mb.write_pause == 3 * pause
+    for _ in range(10):
+        mb._garbled(Exception("again"))
+    assert mb.write_pause == 0.1

@@ -250,8 +250,11 @@ class Microbit:
         self._retried(once, reenter=False)
 
     def _garbled(self, e):
+        # Bytes lost on the way in: an emulator slowed by a loaded machine drains its UART more
+        # slowly, so the writes after this one are paced slower (3 times, up to 0.1 s a chunk).
         self.retries += 1
         self.garbled.append(str(e))
+        self.write_pause = min(self.write_pause * 3, 0.1)
 
     def soft_reset(self):
         # A fresh heap; files stay. From the raw REPL, Ctrl-D on an empty line reboots into it.
